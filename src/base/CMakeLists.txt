@@ -1,0 +1,8 @@
+add_library(adit_base STATIC
+  check.cc
+  frame.cc
+  pose2.cc
+  step_output.cc
+  time.cc
+)
+target_include_directories(adit_base PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -1,0 +1,1 @@
+# adit_cli: filled in by its layer's work

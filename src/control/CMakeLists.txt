@@ -1,0 +1,1 @@
+# adit_control: filled in by its layer's work

@@ -1,0 +1,1 @@
+# adit_core: filled in by its layer's work

@@ -1,0 +1,1 @@
+# adit_import: filled in by its layer's work

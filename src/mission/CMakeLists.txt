@@ -1,0 +1,1 @@
+# adit_mission: filled in by its layer's work

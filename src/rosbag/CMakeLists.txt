@@ -1,0 +1,1 @@
+# adit_rosbag: filled in by its layer's work

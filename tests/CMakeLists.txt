@@ -1,0 +1,29 @@
+# Tests mirror src/: tests/<layer>/<name>_test.cc. One Catch2 binary per layer, so a
+# layer's tests link only what that layer may use.
+find_package(Catch2 2.13 REQUIRED)
+include(Catch)
+
+add_library(adit_catch_main STATIC catch_main.cc)
+target_link_libraries(adit_catch_main PUBLIC Catch2::Catch2)
+target_compile_definitions(adit_catch_main PUBLIC ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# adit_add_test(NAME sources... LIBS libs...)
+function(adit_add_test name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE adit_catch_main ${ARG_LIBS})
+  catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TEST_PREFIX "${name}:")
+endfunction()
+
+foreach(layer base io import rosbag control mission core cli)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
+    if(layer STREQUAL "rosbag" AND NOT ADIT_ROSBAG)
+      continue()
+    endif()
+    add_subdirectory(${layer})
+  endif()
+endforeach()
+
+if(ADIT_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()
