@@ -4,5 +4,6 @@ add_library(adit_base STATIC
   pose2.cc
   step_output.cc
   time.cc
+  vehicle.cc
 )
 target_include_directories(adit_base PUBLIC ${PROJECT_SOURCE_DIR}/src)
