@@ -15,7 +15,7 @@ function(adit_add_test name)
   catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TEST_PREFIX "${name}:")
 endfunction()
 
-foreach(layer base io import rosbag control mission core cli)
+foreach(layer base io import rosbag control mission core cli sim)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     if(layer STREQUAL "rosbag" AND NOT ADIT_ROSBAG)
       continue()
@@ -26,4 +26,10 @@ endforeach()
 
 if(ADIT_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
+endif()
+
+# The golden harness (ci/golden.sh): every case in fixtures/ against golden/, byte for byte.
+if(ADIT_ROSBAG)
+  add_test(NAME golden COMMAND bash ${PROJECT_SOURCE_DIR}/ci/golden.sh $<TARGET_FILE:adit>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()

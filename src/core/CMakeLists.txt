@@ -1,1 +1,6 @@
-# adit_core: filled in by its layer's work
+add_library(adit_core STATIC
+  core.cc
+  core_params.cc
+  odometry_tracker.cc
+)
+target_link_libraries(adit_core PUBLIC adit_base adit_io adit_control adit_mission)

@@ -37,6 +37,8 @@ class FrameLogReader {
   std::size_t bytes_dropped() const { return bytes_dropped_; }
   std::int64_t records_read() const { return records_read_; }
   std::size_t size_bytes() const { return bytes_.size(); }
+  // Bytes consumed so far: the header and every record read (for progress).
+  std::size_t bytes_consumed() const { return pos_; }
 
  private:
   FrameLogReader(std::string bytes, std::string name) : bytes_(std::move(bytes)), name_(std::move(name)) {}

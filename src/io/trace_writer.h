@@ -10,6 +10,7 @@
 
 #include "base/frame.h"
 #include "base/step_output.h"
+#include "io/json_writer.h"
 
 namespace adit {
 

@@ -1,0 +1,50 @@
+// The `adit` command line. Subcommands live in their own files (commands.h); this file
+// only declares them to CLI11 so `--help` lists everything with its defaults.
+#include <CLI/CLI.hpp>
+
+#include "cli/commands.h"
+
+int main(int argc, char** argv) {
+  using namespace adit::cli;
+  CLI::App app{"adit: autonomy and mapping core for robots that explore and map underground mines"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "adit 0.1 (frame log version 1)");
+
+  ImportArgs import_args;
+  CLI::App* import = app.add_subcommand("import", "import a CARMEN log (.clf, .log, .log.gz) or a ROS 1 bag (.bag) into a frame log");
+  import->add_option("FILE", import_args.input, "the log to import")->required()->check(CLI::ExistingFile);
+  import->add_option("--out", import_args.output, "the frame log to write")->required();
+  import->add_option("--laser-topic", import_args.laser_topic, "bag only: the sensor_msgs/LaserScan topic (default: the first by name)");
+  import->add_option("--odom-topic", import_args.odom_topic, "bag only: the nav_msgs/Odometry topic (default: the first by name)");
+
+  CLI::App* log = app.add_subcommand("log", "inspect frame logs");
+  log->require_subcommand(1);
+  std::string log_path;
+  CLI::App* check = log->add_subcommand("check", "validate a frame log; exit 0 only if it is whole and valid");
+  check->add_option("LOG", log_path, "the frame log")->required();
+  CLI::App* cat = log->add_subcommand("cat", "print a frame log as JSON, one line per frame (after a header line)");
+  cat->add_option("LOG", log_path, "the frame log")->required();
+
+  ReplayArgs replay_args;
+  CLI::App* replay = app.add_subcommand("replay", "run a frame log through the core; writes DIR/trace.jsonl and DIR/summary.json");
+  replay->add_option("LOG", replay_args.log, "the frame log")->required();
+  replay->add_option("--out", replay_args.out_dir, "output folder (created)")->required();
+  replay->add_option("--params", replay_args.params_path, "YAML file overriding the default parameters");
+  replay->add_flag("--start", replay_args.start, "inject an operator start at the first frame's time (real logs have none)");
+  replay->add_flag("--quiet", replay_args.quiet, "no progress on stderr");
+
+  CLI::App* params = app.add_subcommand("params", "parameters");
+  params->require_subcommand(1);
+  std::string params_path;
+  CLI::App* print = params->add_subcommand("print", "print the resolved parameter tree with units and reasons");
+  print->add_option("--params", params_path, "YAML file overriding the defaults");
+
+  CLI11_PARSE(app, argc, argv);
+
+  if (*import) return RunImport(import_args);
+  if (*check) return RunLogCheck(log_path);
+  if (*cat) return RunLogCat(log_path);
+  if (*replay) return RunReplay(replay_args);
+  if (*print) return RunParamsPrint(params_path);
+  return 2;
+}

@@ -1,0 +1,60 @@
+// The pure, time-stepped core: Core::Step(frame) -> StepOutput. All state is inside; no
+// clock, thread, file or randomness, so the same frames give the same outputs on every run,
+// build type and compiler (docs/determinism.md).
+//
+// One step (Core::Step), in this order:
+//   1. validate the frame (io/frame_validate.h); a bad frame is dropped with an event;
+//   2. route it by sensor: odometry -> pose and odometer; horizontal laser -> latest scan;
+//      tilt laser, gas, operator -> the supervisor's observation;
+//   3. the mission supervisor decides the state (mission/supervisor.h);
+//   4. the state's behaviour proposes a command: explore -> widest gap (and the route is
+//      recorded), retract -> reverse along the route, anything else -> stop;
+//   5. command limits: clamp to the vehicle, then the safety reflex, then the speed ramp;
+//   6. heartbeat telemetry when due.
+// Time is the frame time; frames of different sensors may arrive slightly out of order, so
+// the core's clock is the largest frame time seen (never decreasing).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+
+#include "base/frame.h"
+#include "base/step_output.h"
+#include "control/command_limits.h"
+#include "control/route_follower.h"
+#include "core/core_params.h"
+#include "core/odometry_tracker.h"
+#include "mission/supervisor.h"
+
+namespace adit {
+
+class Core {
+ public:
+  // `params` must be valid (CoreParams::IsValid); `sensors` is the frame log's table.
+  Core(const CoreParams& params, const SensorTable& sensors);
+
+  StepOutput Step(const Frame& frame);
+
+  MissionState state() const { return supervisor_.state; }
+
+ private:
+  void Route(const Frame& frame, Observation* obs);
+  Command Behave(MissionState state, StepOutput* out);
+  Command Limit(const Command& desired, StepOutput* out);
+
+  CoreParams params_;
+  SensorTable sensors_;
+  std::optional<std::uint16_t> horizontal_laser_id_;  // the first horizontal laser in the table
+  MountPose T_base_horizontal_;
+
+  SupervisorState supervisor_;
+  OdometryTracker odometry_;
+  RouteRecorder route_;
+  SpeedRamp ramp_;
+  std::optional<LaserScan> last_horizontal_scan_;
+  bool reflex_active_ = false;  // to report reflex stops once, not on every step
+  TimeUs now_us_ = 0;
+  std::int64_t frames_ = 0;
+};
+
+}  // namespace adit

@@ -1,0 +1,42 @@
+// The core's one parameter tree: every module's params as a group. `adit params print`
+// prints it; a YAML file given with --params overrides any part of it (io/params_yaml.h).
+#pragma once
+
+#include <string>
+
+#include "base/error.h"
+#include "base/vehicle.h"
+#include "control/command_limits.h"
+#include "control/gap_follower.h"
+#include "control/route_follower.h"
+#include "control/safety_reflex.h"
+#include "mission/mission_params.h"
+
+namespace adit {
+
+struct CoreParams {
+  VehicleParams vehicle;
+  SupervisorParams supervisor;
+  ReflexParams reflex;
+  GapFollowerParams gap_follower;
+  RouteParams route;
+  CommandLimitsParams limits;
+
+  template <class V>
+  void VisitFields(V& v) {
+    v.Group("vehicle", vehicle, "the vehicle's shape and limits (Groundhog defaults)");
+    v.Group("supervisor", supervisor, "mission supervisor: gas, watchdogs, budget, scans (docs/state-chart.md)");
+    v.Group("reflex", reflex, "safety reflex: the stopping envelope's margins");
+    v.Group("gap_follower", gap_follower, "explore behaviour until the planner lands: widest free gap");
+    v.Group("route", route, "retract behaviour until the planner lands: reverse along the breadcrumbs");
+    v.Group("limits", limits, "command limits applied last: speed ramp");
+  }
+  // Every group's IsValid; `why` names the group.
+  bool IsValid(std::string* why) const;
+};
+
+// Reads a YAML params text over the defaults; the result is validated. `name` names the
+// file in messages ("FILE:LINE: ...", "FILE: invalid: ...").
+Outcome<CoreParams> ParseCoreParams(const std::string& yaml_text, const std::string& name);
+
+}  // namespace adit
