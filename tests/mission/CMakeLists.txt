@@ -1,0 +1,5 @@
+adit_add_test(mission_test
+  reason_text_test.cc
+  state_chart_test.cc
+  supervisor_test.cc
+  LIBS adit_mission)
