@@ -17,7 +17,8 @@ endfunction()
 
 foreach(layer base io import rosbag control mission core cli sim)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
-    if(layer STREQUAL "rosbag" AND NOT ADIT_ROSBAG)
+    # A layer's tests build only when its library does (rosbag is optional).
+    if(NOT layer STREQUAL "cli" AND NOT TARGET adit_${layer})
       continue()
     endif()
     add_subdirectory(${layer})

@@ -1,0 +1,4 @@
+adit_add_test(core_test
+  core_test.cc
+  core_params_test.cc
+  LIBS adit_core)
