@@ -1,0 +1,173 @@
+// Tests sim/world.h, sim/world_builder.h and sim/ray_cast.h: exact distances in simple
+// worlds, CastRay2 against a brute-force oracle over all walls, the closedness check, and
+// the closed-form 3-D intersections (floor, ceiling, step face, boxes, cylinders, capsules,
+// ellipsoids).
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "sim/random.h"
+#include "sim/ray_cast.h"
+#include "sim/world.h"
+#include "sim/world_builder.h"
+
+namespace adit::sim {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+WorldGeometry BoxWorld(double x0, double y0, double x1, double y1) {
+  WorldGeometry g;
+  g.source = "box";
+  g.walls = {{{x0, y0}, {x1, y0}}, {{x1, y0}, {x1, y1}}, {{x1, y1}, {x0, y1}}, {{x0, y1}, {x0, y0}}};
+  g.regions.push_back(HeightRegion{{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, Plane{0, 0, 0}, Plane{2, 0, 0}, Material::kRock, Material::kRock, "box"});
+  g.start = Pose2{0.5 * (x0 + x1), 0.5 * (y0 + y1), 0};
+  return g;
+}
+
+World Build(WorldGeometry g, double cell_m = 1.0) {
+  WorldParams params;
+  params.grid_cell_m = cell_m;
+  Outcome<World> world = World::Build(std::move(g), params);
+  if (!world.ok()) FAIL(world.error().message);
+  return std::move(world).value();
+}
+
+// The oracle: every wall, no grid.
+double BruteForce(const World& world, const Point2& o, double dx, double dy, double t_max) {
+  double best = t_max;
+  for (const WallSegment& s : world.walls()) {
+    const double ex = s.b.x_m - s.a.x_m, ey = s.b.y_m - s.a.y_m;
+    const double den = dx * ey - dy * ex;
+    if (den == 0) continue;
+    const double wx = s.a.x_m - o.x_m, wy = s.a.y_m - o.y_m;
+    const double t = (wx * ey - wy * ex) / den, u = (wx * dy - wy * dx) / den;
+    if (t >= 0 && u >= 0 && u <= 1 && t < best) best = t;
+  }
+  return best;
+}
+
+WorldGeometry Mine() {
+  WorldBuilder b("mine");
+  b.AddDrift({"main", {{0, 0}, {60, 0}, {80, 20}}, {}, 4.0, 2.2});
+  b.AddDrift({"branch", {{20, 0}, {20, 32}}, {}, 3.0, 2.0});  // overlaps the panel
+  RoomAndPillarSpec rp;
+  rp.name = "panel";
+  rp.origin = {10, 30};
+  b.AddRoomAndPillar(rp);
+  b.AddStopping({75, 15}, kPi / 4);
+  b.SetStart({5, 0, 0});
+  return b.Finish();
+}
+
+TEST_CASE("CastRay2 gives exact distances in a box", "[ray_cast]") {
+  const World world = Build(BoxWorld(-3, -2, 5, 4));
+  const Point2 o{0, 0};
+  CHECK(CastRay2(world, o, 1, 0, 100).t == 5.0);
+  CHECK(CastRay2(world, o, -1, 0, 100).t == 3.0);
+  CHECK(CastRay2(world, o, 0, 1, 100).t == 4.0);
+  CHECK(CastRay2(world, o, 0, -1, 100).t == 2.0);
+  // Diagonal towards the corner (5, 4): hits x = 5 at t = 5 / cos(a) if that is below 4.
+  const double a = 0.3;
+  CHECK(CastRay2(world, o, std::cos(a), std::sin(a), 100).t == Approx(5.0 / std::cos(a)).epsilon(1e-14));
+  CHECK_FALSE(CastRay2(world, o, 1, 0, 4.9).hit);  // beyond t_max
+}
+
+TEST_CASE("CastRay2 agrees with the brute-force oracle", "[ray_cast]") {
+  for (const double cell : {0.37, 1.0, 4.0}) {
+    const World world = Build(Mine(), cell);
+    Rng rng(99);
+    int hits = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const Point2 o{rng.Uniform(-5, 90), rng.Uniform(-5, 70)};
+      const double a = rng.Uniform(-kPi, kPi);
+      const double dx = std::cos(a), dy = std::sin(a);
+      const RayHit2 hit = CastRay2(world, o, dx, dy, 200);
+      const double expected = BruteForce(world, o, dx, dy, 200);
+      REQUIRE(hit.hit == (expected < 200));
+      if (hit.hit) {
+        ++hits;
+        REQUIRE(hit.t == Approx(expected).margin(1e-12));
+      }
+    }
+    CHECK(hits > 10000);
+  }
+}
+
+TEST_CASE("Builder joins drifts: junction open, dead ends and stopping closed", "[world]") {
+  const World world = Build(Mine());
+  // From the main drift up the branch: through the junction to the panel's pillar at y=35.
+  const RayHit2 up = CastRay2(world, {20, 0}, 0, 1, 200);
+  REQUIRE(up.hit);
+  CHECK(up.t == Approx(35.0).margin(1e-9));  // panel pillars start at y = 30 + 5
+  // The dead end of the main drift at x = 0.
+  CHECK(CastRay2(world, {5, 0}, -1, 0, 200).t == Approx(5.0).margin(1e-12));
+  // Along the main drift: the branch opening does not stop the ray; the bend's bevel does.
+  const RayHit2 along = CastRay2(world, {5, 1.9}, 1, 0, 200);
+  REQUIRE(along.hit);
+  CHECK(along.t > 55.0);
+  // The stopping closes the second leg at (75, 15).
+  const RayHit2 leg = CastRay2(world, {65, 5}, std::sqrt(0.5), std::sqrt(0.5), 200);
+  REQUIRE(leg.hit);
+  CHECK(world.walls()[leg.segment].material == Material::kStopping);
+  CHECK(leg.t == Approx(std::hypot(10.0, 10.0)).margin(1e-9));
+}
+
+TEST_CASE("A world with a gap or a start outside is not closed", "[world]") {
+  WorldGeometry open = BoxWorld(0, 0, 4, 4);
+  open.walls[1].b.y_m = 3.0;  // a 1 m gap in the east wall
+  const Outcome<World> w1 = World::Build(open);
+  REQUIRE_FALSE(w1.ok());
+  CHECK(w1.error().message.find("box: world is not closed") == 0);
+  CHECK(w1.error().message.find("free end at (4, 3)") != std::string::npos);
+  WorldGeometry outside = BoxWorld(0, 0, 4, 4);
+  outside.start = Pose2{10, 10, 0};
+  const Outcome<World> w2 = World::Build(outside);
+  REQUIRE_FALSE(w2.ok());
+  CHECK(w2.error().message.find("escapes") != std::string::npos);
+  WorldGeometry bad_region = BoxWorld(0, 0, 4, 4);
+  std::swap(bad_region.regions[0].polygon[0], bad_region.regions[0].polygon[2]);
+  bad_region.regions[0].polygon = {{0, 0}, {0, 4}, {4, 4}, {4, 0}};  // clockwise
+  CHECK(World::Build(bad_region).error().message.find("not convex counter-clockwise") != std::string::npos);
+}
+
+TEST_CASE("CastRay3 hits floor, ceiling and a step's face exactly", "[ray_cast]") {
+  WorldBuilder b("slope");
+  b.AddDrift({"d", {{0, 0}, {40, 0}}, {0.0, 4.0}, 4.0, 2.0});  // floor rises 0.1 m per m
+  b.AddStep({{20, -2}, {30, -2}, {30, 2}, {20, 2}}, 3.0);
+  b.SetStart({2, 0, 0});
+  const World world = Build(b.Finish());
+  const Eigen::Vector3d o(10, 0, 1.5);  // floor 1.0, ceiling 3.0 here
+  RayHit3 down = CastRay3(world, o, -Eigen::Vector3d::UnitZ(), 100);
+  CHECK(down.kind == HitKind::kFloor);
+  CHECK(down.t == Approx(0.5).margin(1e-12));
+  RayHit3 up = CastRay3(world, o, Eigen::Vector3d::UnitZ(), 100);
+  CHECK(up.kind == HitKind::kCeiling);
+  CHECK(up.t == Approx(1.5).margin(1e-12));
+  // Horizontal at z = 1.5: the sloped floor reaches 1.5 at x = 15 first.
+  RayHit3 fwd = CastRay3(world, o, Eigen::Vector3d::UnitX(), 100);
+  CHECK(fwd.kind == HitKind::kFloor);
+  CHECK(fwd.t == Approx(5.0).margin(1e-9));
+  // Horizontal at z = 2.5 from x = 18: the floor is 1.8..2.5 before the step at x = 20 (z 3).
+  RayHit3 face = CastRay3(world, Eigen::Vector3d(18, 0, 2.5), Eigen::Vector3d::UnitX(), 100);
+  CHECK(face.kind == HitKind::kRegionFace);
+  CHECK(face.t == Approx(2.0).margin(1e-12));
+  CHECK(face.normal.x() == Approx(-1.0));
+}
+
+TEST_CASE("Closed-form shape intersections", "[ray_cast]") {
+  const Eigen::Vector3d o(0, 0, 0), x = Eigen::Vector3d::UnitX();
+  Eigen::Vector3d n;
+  const Box box{Eigen::Vector3d(5, 0, 0), Eigen::Vector3d(1, 1, 1), kPi / 4};
+  CHECK(IntersectShape(box, o, x, 100, &n) == Approx(5 - std::sqrt(2.0)).margin(1e-12));
+  CHECK(IntersectShape(Cylinder{5, 0, 0.5, -1, 1}, o, x, 100, &n) == Approx(4.5).margin(1e-12));
+  CHECK(n.x() == Approx(-1.0));
+  CHECK(IntersectShape(Cylinder{5, 0, 0.5, 0.1, 1}, o, x, 100, &n) < 0);  // passes under it
+  const Capsule beam{Eigen::Vector3d(5, -2, -1), Eigen::Vector3d(5, 2, 1), 0.2};
+  CHECK(IntersectShape(beam, o, x, 100, &n) == Approx(4.8).margin(1e-12));
+  const Ellipsoid pile{Eigen::Vector3d(5, 0, 0), Eigen::Vector3d(2, 1, 1), kPi / 2};  // long axis along y
+  CHECK(IntersectShape(pile, o, x, 100, &n) == Approx(4.0).margin(1e-12));
+  CHECK(IntersectShape(pile, o, x, 3.9, &n) < 0);
+}
+
+}  // namespace
+}  // namespace adit::sim
