@@ -1,0 +1,4 @@
+adit_add_test(base_test
+  pose2_test.cc
+  time_test.cc
+  LIBS adit_base)
