@@ -109,6 +109,15 @@ TEST_CASE("Closed loop: reversing along a bent route reaches the start and stops
   CHECK(std::abs(pose.y_m) < 0.2);  // it came back along the straight, not across the bend
 }
 
+TEST_CASE("A breadcrumb ahead of the vehicle is passed, even beyond the lookahead") {
+  Route route;
+  route.breadcrumbs = {{-6.0, 0.0}, {-3.0, 0.0}, {2.0, 0.0}};  // (2, 0) lies behind the reversal
+  const RouteFollowResult result =
+      FollowRouteBackwards(&route, Pose2{}, VehicleParams{}, RouteParams{});
+  CHECK(result.breadcrumbs_left == 2);
+  CHECK(result.target_base.x_m == -3.0);
+}
+
 TEST_CASE("The start counts as reached once passed; no route means stop") {
   Route passed;
   passed.breadcrumbs = {{0.0, 0.0}};
