@@ -6,6 +6,7 @@ add_library(adit_sim STATIC
   floor_plan.cc
   png_image.cc
   random.cc
+  sensors.cc
   ray_cast.cc
   world.cc
   world_builder.cc

@@ -1,5 +1,6 @@
 adit_add_test(sim_test
   random_test.cc
+  sensors_test.cc
   floor_plan_test.cc
   world_test.cc
   LIBS adit_sim)
