@@ -3,6 +3,8 @@
 // ("start, drive 5 m, lose the laser for 1.2 s").
 #pragma once
 
+#include <catch2/catch.hpp>
+
 #include <optional>
 #include <string>
 #include <vector>
@@ -113,6 +115,32 @@ inline std::string EventDetail(const SupervisorOutput& out, const std::string& n
     if (event.name == name) return event.detail;
   }
   return "<no " + name + " event>";
+}
+
+// Exactly one change this step, with this id and reason.
+inline void ExpectChange(const SupervisorOutput& out, MissionState from, MissionState to,
+                         TransitionId id, const std::string& reason) {
+  REQUIRE(out.changes.size() == 1);
+  REQUIRE(out.transition_ids.size() == 1);
+  CHECK(out.changes[0].from == from);
+  CHECK(out.changes[0].to == to);
+  CHECK(out.transition_ids[0] == id);
+  CHECK(out.changes[0].reason == reason);
+}
+
+// Explore -> scan by driving scan_interval_m (T12).
+inline void EnterScan(Harness& h) {
+  h.Start();
+  h.Drive(h.params().scan_interval_m);
+  REQUIRE(h.mission_state() == MissionState::kScan);
+}
+
+// Explore -> blocked by 1.1 s of laser silence with the gas still talking (T9).
+inline void EnterBlocked(Harness& h) {
+  h.Gas(0.1, 600'000);
+  const SupervisorOutput out = h.Gas(0.1, 600'000);
+  REQUIRE(h.mission_state() == MissionState::kBlocked);
+  REQUIRE(out.transition_ids.back() == TransitionId::kT9LaserTimeout);
 }
 
 }  // namespace adit::testing

@@ -1,7 +1,8 @@
-// Tests of the mission supervisor, one TEST_CASE per transition of docs/state-chart.md
-// (named by its id), plus the events and the guards that must not fire. Each test drives
-// the supervisor through the Harness with hand-chosen figures just either side of a
-// threshold and compares states, transition ids and reason sentences exactly.
+// Tests of the mission supervisor, part 1: the operator, methane, gas-watchdog and budget
+// transitions T1-T8 of docs/state-chart.md (each TEST_CASE named by its id), the methane
+// events, and the guards that must not fire. Each test drives the supervisor through the
+// Harness with hand-chosen figures just either side of a threshold and compares states,
+// transition ids and reason sentences exactly.
 #include <catch2/catch.hpp>
 
 #include "mission/supervisor.h"
@@ -10,35 +11,14 @@
 namespace adit {
 namespace {
 
+using testing::EnterBlocked;
+using testing::EnterScan;
 using testing::EventDetail;
+using testing::ExpectChange;
 using testing::HasEvent;
 using testing::Harness;
 using S = MissionState;
 using T = TransitionId;
-
-void ExpectChange(const SupervisorOutput& out, S from, S to, T id, const std::string& reason) {
-  REQUIRE(out.changes.size() == 1);
-  REQUIRE(out.transition_ids.size() == 1);
-  CHECK(out.changes[0].from == from);
-  CHECK(out.changes[0].to == to);
-  CHECK(out.transition_ids[0] == id);
-  CHECK(out.changes[0].reason == reason);
-}
-
-// Explore -> scan by driving scan_interval_m (T12).
-void EnterScan(Harness& h) {
-  h.Start();
-  h.Drive(h.params().scan_interval_m);
-  REQUIRE(h.mission_state() == S::kScan);
-}
-
-// Explore -> blocked by 1.1 s of laser silence with the gas still talking (T9).
-void EnterBlocked(Harness& h) {
-  h.Gas(0.1, 600'000);
-  const SupervisorOutput out = h.Gas(0.1, 600'000);
-  REQUIRE(h.mission_state() == S::kBlocked);
-  REQUIRE(out.transition_ids.back() == T::kT9LaserTimeout);
-}
 
 TEST_CASE("T1 operator start: idle -> explore, budget counted from start") {
   Harness h;
@@ -304,226 +284,6 @@ TEST_CASE("T8 operator return: explore and scan retract, blocked changes its res
     CHECK(out.changes.empty());
     CHECK(EventDetail(out, "operator_ignored") == "return in idle has no effect");
   }
-}
-
-TEST_CASE("T9 laser watchdog: explore, scan and retract block after laser_timeout_us") {
-  SECTION("explore: 1.00 s is not longer than 1.00 s, 1.01 s is") {
-    Harness h;
-    h.Start();  // the laser frame came 1 ms before the start step
-    CHECK(h.Gas(0.1, 999'000).changes.empty());
-    ExpectChange(h.Gas(0.1, 10'000), S::kExplore, S::kBlocked, T::kT9LaserTimeout,
-                 "no horizontal laser frame for 1.01 s > 1.00 s");
-    CHECK(h.state().resume_state == S::kExplore);
-  }
-  SECTION("scan") {
-    Harness h;
-    EnterScan(h);
-    CHECK(h.Gas(0.1, 1'100'000).transition_ids == std::vector<T>{T::kT9LaserTimeout});
-    CHECK(h.state().resume_state == S::kScan);
-  }
-  SECTION("retract") {
-    Harness h;
-    h.Start();
-    h.Drive(4.0);
-    h.Operator(OperatorAction::kReturn);
-    CHECK(h.Gas(0.1, 1'100'000).transition_ids == std::vector<T>{T::kT9LaserTimeout});
-    CHECK(h.state().resume_state == S::kRetract);
-  }
-  SECTION("idle: no watchdog before start") {
-    Harness h;
-    CHECK(h.Tick(60'000'000).changes.empty());
-  }
-}
-
-TEST_CASE("T10 laser back: laser_resume_frames frames in a row lift the block") {
-  Harness h;
-  h.Start();
-  h.Drive(4.0);
-  EnterBlocked(h);
-  CHECK(h.Laser(100'000).changes.empty());
-  CHECK(h.state().laser_frames_in_row == 1);
-  CHECK(h.Laser(1'100'000).changes.empty());  // too far apart: the count starts again
-  CHECK(h.state().laser_frames_in_row == 1);
-  CHECK(h.Laser(100'000).changes.empty());
-  ExpectChange(h.Laser(100'000), S::kBlocked, S::kExplore, T::kT10LaserBack,
-               "horizontal laser back: 3 frames in a row >= 3");
-}
-
-TEST_CASE("T11 operator resume: only once the cause has cleared") {
-  Harness h;
-  h.Start();
-  h.Drive(4.0);
-  EnterBlocked(h);
-  const SupervisorOutput refused = h.Operator(OperatorAction::kResume);
-  CHECK(refused.changes.empty());
-  CHECK(EventDetail(refused, "resume_refused") == "no horizontal laser frame for 1.20 s > 1.00 s");
-  h.Laser(100'000);  // one frame: not enough for T10, enough for the operator
-  REQUIRE(h.mission_state() == S::kBlocked);
-  ExpectChange(h.Operator(OperatorAction::kResume, 50'000), S::kBlocked, S::kExplore,
-               T::kT11OperatorResume, "operator resume: horizontal laser frame 0.05 s ago");
-}
-
-TEST_CASE("T11 guard: resume outside blocked is ignored") {
-  Harness h;
-  h.Start();
-  const SupervisorOutput out = h.Operator(OperatorAction::kResume);
-  CHECK(out.changes.empty());
-  CHECK(EventDetail(out, "operator_ignored") == "resume in explore has no effect");
-}
-
-TEST_CASE("T12 scan due: explore -> scan every scan_interval_m, with a tilt-scan request") {
-  Harness h;
-  h.Start();
-  const SupervisorOutput short_of = h.Drive(4.984375);  // 5 m - 1/64 m, binary-exact
-  CHECK(short_of.changes.empty());
-  CHECK_FALSE(short_of.tilt_scan_request);
-  const SupervisorOutput due = h.Drive(0.015625);
-  ExpectChange(due, S::kExplore, S::kScan, T::kT12ScanDue,
-               "driven 5.00 m since the last scan >= 5.00 m");
-  CHECK(due.tilt_scan_request);
-  CHECK(h.Alive(100'000).tilt_scan_request);  // a level: every step in scan
-}
-
-// Sends `count` tilt frames evenly from `from_rad` to `to_rad`; returns the last output.
-SupervisorOutput Sweep(Harness& h, int count, double from_rad, double to_rad) {
-  SupervisorOutput out;
-  for (int i = 0; i < count; ++i) {
-    out = h.Tilt(from_rad + (to_rad - from_rad) * i / (count - 1), 50'000);
-  }
-  return out;
-}
-
-TEST_CASE("T13 scan complete: tilt_frames_min frames covering the sweep range") {
-  Harness h;
-  EnterScan(h);
-  // 45 frames from -0.7854 to +0.7854 rad: the last one completes the sweep.
-  const SupervisorOutput out = Sweep(h, 45, -0.7854, 0.7854);
-  ExpectChange(out, S::kScan, S::kExplore, T::kT13ScanComplete,
-               "tilt sweep complete: 45 of 45 tilt frames, tilt -0.79 .. 0.79 rad");
-  CHECK_FALSE(out.tilt_scan_request);
-  CHECK(h.state().scan_odometer_m == h.odometer_m());  // the next scan is 5 m from here
-}
-
-TEST_CASE("T13 guard: too few frames, or a sweep short of an end, does not complete") {
-  SECTION("44 frames over the full range") {
-    Harness h;
-    EnterScan(h);
-    CHECK(Sweep(h, 44, -0.7854, 0.7854).changes.empty());
-    CHECK(h.mission_state() == S::kScan);
-  }
-  SECTION("80 frames stopping 2 deg short of the upper end (tolerance 1 deg)") {
-    Harness h;
-    EnterScan(h);
-    CHECK(Sweep(h, 80, -0.7854, 0.7854 - 0.0349).changes.empty());
-    CHECK(h.mission_state() == S::kScan);
-  }
-  SECTION("tilt frames outside scan count for nothing") {
-    Harness h;
-    h.Start();
-    Sweep(h, 45, -0.7854, 0.7854);
-    h.Drive(5.0);
-    REQUIRE(h.mission_state() == S::kScan);
-    CHECK(h.state().tilt_frames == 0);
-  }
-}
-
-TEST_CASE("T14 scan timeout: scan -> explore after scan_timeout_us, with an event") {
-  Harness h;
-  EnterScan(h);
-  Sweep(h, 10, 0.0, 0.3);  // 0.5 s of a stuck sweep
-  CHECK(h.KeepAlive(119'400'000).empty());
-  const SupervisorOutput out = h.Alive(100'000);  // 0.5 + 119.4 + 0.1 = 120.0 s in scan
-  const std::string why =
-      "scan timeout 120.00 s >= 120.00 s: 10 of 45 tilt frames, tilt 0.00 .. 0.30 rad";
-  ExpectChange(out, S::kScan, S::kExplore, T::kT14ScanTimeout, why);
-  CHECK(EventDetail(out, "scan_timeout") == why);
-}
-
-TEST_CASE("T9 then T10 back into scan restarts the sweep") {
-  Harness h;
-  EnterScan(h);
-  Sweep(h, 30, -0.7854, 0.2);
-  h.Gas(0.1, 1'100'000);
-  REQUIRE(h.mission_state() == S::kBlocked);
-  for (int i = 0; i < 3; ++i) h.Laser(100'000);
-  REQUIRE(h.mission_state() == S::kScan);
-  CHECK(h.state().tilt_frames == 0);
-  CHECK(Sweep(h, 20, 0.2, 0.7854).changes.empty());  // the old 30 frames do not count
-}
-
-TEST_CASE("T15 exit: retract -> exited within exit_radius_m of the start pose") {
-  Harness h;
-  h.Start();
-  h.Drive(4.0);  // 4 m from the start
-  h.Operator(OperatorAction::kReturn);
-  REQUIRE(h.mission_state() == S::kRetract);
-  h.pose().x_m -= 0.99;  // 3.01 m
-  CHECK(h.Alive(100'000).changes.empty());
-  h.pose().x_m -= 0.01;  // 3.00 m
-  ExpectChange(h.Alive(100'000), S::kRetract, S::kExited, T::kT15Exit,
-               "3.00 m from the start <= 3.00 m");
-}
-
-TEST_CASE("T15 guard: without a pose there is no exit; the start pose may come late") {
-  Harness h;
-  h.Alive(100'000);
-  h.Step(1000, [](Observation& o) {
-    o.operator_action = OperatorAction::kStart;
-    o.pose.reset();
-  });
-  REQUIRE(h.mission_state() == S::kExplore);
-  CHECK_FALSE(h.state().start_pose.has_value());
-  h.Step(1000, [](Observation& o) {
-    o.operator_action = OperatorAction::kReturn;
-    o.pose.reset();
-  });
-  REQUIRE(h.mission_state() == S::kRetract);
-  CHECK(h.Step(1000, [](Observation& o) { o.horizontal_laser_frame = true; o.pose.reset(); })
-            .changes.empty());
-  // The first pose after start becomes the start pose: the vehicle is there, so it exits.
-  CHECK(h.Alive(1000).transition_ids == std::vector<T>{T::kT15Exit});
-}
-
-TEST_CASE("Several changes in one step are chained and listed in order") {
-  Harness h;
-  h.Start();
-  h.Drive(4.0);
-  EnterBlocked(h);
-  h.Operator(OperatorAction::kReturn);  // resume state: retract
-  h.pose().x_m -= 4.0;                  // pushed back to the start while blocked
-  h.Laser(100'000);
-  h.Laser(100'000);
-  const SupervisorOutput out = h.Laser(100'000);
-  CHECK(out.transition_ids == std::vector<T>{T::kT10LaserBack, T::kT15Exit});
-  REQUIRE(out.changes.size() == 2);
-  CHECK(out.changes[0].to == out.changes[1].from);
-  CHECK(h.mission_state() == S::kExited);
-}
-
-TEST_CASE("Heartbeat: due on the first step, then on a fixed grid of frame time") {
-  Harness h;
-  CHECK(h.Tick(0).heartbeat_due);
-  CHECK_FALSE(h.Tick(999'999).heartbeat_due);
-  CHECK(h.Tick(1).heartbeat_due);            // exactly 1 s after the first
-  CHECK_FALSE(h.Tick(500'000).heartbeat_due);
-  CHECK(h.Tick(2'000'000).heartbeat_due);    // 3.5 s: one heartbeat for the gap, not three
-  CHECK_FALSE(h.Tick(400'000).heartbeat_due);  // 3.9 s: the grid is 4 s, not 4.5 s
-  CHECK(h.Tick(100'000).heartbeat_due);        // 4.0 s
-}
-
-TEST_CASE("Same observations, same output: the supervisor has no hidden state") {
-  auto run = [] {
-    Harness h;
-    h.Start();
-    std::vector<StateChange> changes = h.KeepAlive(500'000);
-    for (int i = 0; i < 12; ++i) {
-      const SupervisorOutput out = h.Drive(0.5);
-      changes.insert(changes.end(), out.changes.begin(), out.changes.end());
-    }
-    h.Gas(1.55);
-    return std::make_pair(changes.size(), h.state().state);
-  };
-  CHECK(run() == run());
 }
 
 }  // namespace
