@@ -7,6 +7,7 @@ add_library(adit_sim STATIC
   png_image.cc
   random.cc
   sensors.cc
+  vehicle_model.cc
   ray_cast.cc
   world.cc
   world_builder.cc

@@ -1,6 +1,7 @@
 adit_add_test(sim_test
   random_test.cc
   sensors_test.cc
+  vehicle_model_test.cc
   floor_plan_test.cc
   world_test.cc
   LIBS adit_sim)
