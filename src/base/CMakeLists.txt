@@ -2,6 +2,7 @@ add_library(adit_base STATIC
   check.cc
   frame.cc
   pose2.cc
+  reason_text.cc
   step_output.cc
   time.cc
   vehicle.cc

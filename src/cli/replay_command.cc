@@ -71,12 +71,12 @@ class Progress {
   Progress(std::size_t total_bytes, bool quiet) : total_bytes_(total_bytes), quiet_(quiet) {}
   void Update(std::int64_t frames, std::size_t bytes_done, const StepOutput& out) {
     if (quiet_ || total_bytes_ == 0) return;
-    if (!first_us_) first_us_ = out.time_us;
+    if (frames == 1) first_us_ = out.time_us;
     const int percent = static_cast<int>(100.0 * static_cast<double>(bytes_done) / static_cast<double>(total_bytes_));
     if (percent < next_percent_) return;
     next_percent_ = percent + 10;
     std::fprintf(stderr, "\rreplay: %3d %%  %lld frames  %.1f s into the log  state %-8s", percent,
-                 static_cast<long long>(frames), UsToSeconds(out.time_us - *first_us_), MissionStateName(out.state));
+                 static_cast<long long>(frames), UsToSeconds(out.time_us - first_us_), MissionStateName(out.state));
     std::fflush(stderr);
   }
   void Done() {
@@ -87,7 +87,7 @@ class Progress {
   std::size_t total_bytes_;
   bool quiet_;
   int next_percent_ = 0;
-  std::optional<TimeUs> first_us_;
+  TimeUs first_us_ = 0;
 };
 
 }  // namespace

@@ -3,7 +3,6 @@
 add_library(adit_control STATIC
   command_limits.cc
   gap_follower.cc
-  number_text.cc
   route_follower.cc
   safety_reflex.cc
   scan_points.cc

@@ -5,7 +5,7 @@
 #include <limits>
 
 #include "control/command_limits.h"
-#include "control/number_text.h"
+#include "base/reason_text.h"
 #include "control/scan_points.h"
 
 namespace adit {
@@ -101,7 +101,7 @@ GapFollowResult FollowWidestGap(const LaserScan& scan, const MountPose& T_base_s
     result.gap_found = true;
   }
   if (!result.gap_found) {
-    result.reason = "no free gap: no run of beams >= " + FormatFixed2(params.free_range_m) +
+    result.reason = "no free gap: no run of beams >= " + Fixed2(params.free_range_m) +
                     " m wide enough for the vehicle";
     return result;
   }
@@ -110,8 +110,8 @@ GapFollowResult FollowWidestGap(const LaserScan& scan, const MountPose& T_base_s
   result.command.curvature_inv_m = curvature_inv_m;
   const double clamped_k = std::min(std::abs(curvature_inv_m), vehicle.curvature_inv_m_max);
   if (result.nearest_ahead_m <= params.stop_range_m) {
-    result.reason = "return " + FormatFixed2(result.nearest_ahead_m) + " m ahead <= " +
-                    FormatFixed2(params.stop_range_m) + " m";
+    result.reason = "return " + Fixed2(result.nearest_ahead_m) + " m ahead <= " +
+                    Fixed2(params.stop_range_m) + " m";
   } else {
     const double room = (result.nearest_ahead_m - params.stop_range_m) /
                         (params.slow_range_m - params.stop_range_m);

@@ -5,7 +5,7 @@
 
 #include "base/check.h"
 #include "control/command_limits.h"
-#include "control/number_text.h"
+#include "base/reason_text.h"
 
 namespace adit {
 
@@ -76,7 +76,7 @@ RouteFollowResult FollowRouteBackwards(Route* route, const Pose2& T_odom_base,
   const double range_m = std::hypot(p.x_m, p.y_m);
   if (crumbs.size() == 1 && (range_m <= params.goal_tolerance_m || p.x_m >= 0.0)) {  // step 7
     result.start_reached = true;
-    result.reason = "start reached: " + FormatFixed2(range_m) + " m away";
+    result.reason = "start reached: " + Fixed2(range_m) + " m away";
     return result;
   }
   const double curvature_inv_m = 2.0 * p.y_m / (range_m * range_m);  // step 5; range_m > 0

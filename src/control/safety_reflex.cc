@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "control/number_text.h"
+#include "base/reason_text.h"
 
 namespace adit {
 
@@ -46,11 +46,11 @@ ReflexResult ApplySafetyReflex(const Command& desired, const std::vector<Point2>
   if (result.fired) {
     result.command.speed_mps = 0.0;
     result.command.stop = true;
-    result.reason = "return " + FormatFixed2(result.gap_m) + " m ahead of the " +
+    result.reason = "return " + Fixed2(result.gap_m) + " m ahead of the " +
                     (direction > 0.0 ? "front" : "rear") + " (y " +
-                    FormatFixed2(result.nearest_point_base.y_m) + " m), inside the " +
-                    FormatFixed2(result.envelope_length_m) + " m stopping envelope at " +
-                    FormatFixed2(desired.speed_mps) + " m/s";
+                    Fixed2(result.nearest_point_base.y_m) + " m), inside the " +
+                    Fixed2(result.envelope_length_m) + " m stopping envelope at " +
+                    Fixed2(desired.speed_mps) + " m/s";
   }
   return result;
 }

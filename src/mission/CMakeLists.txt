@@ -2,7 +2,6 @@
 # (state, observation, params). It sees only a plain observation struct, so it links base only.
 add_library(adit_mission STATIC
   mission_params.cc
-  reason_text.cc
   state_chart.cc
   supervisor.cc
 )

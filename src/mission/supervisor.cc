@@ -5,7 +5,7 @@
 #include <utility>
 
 #include "base/check.h"
-#include "mission/reason_text.h"
+#include "base/reason_text.h"
 
 namespace adit {
 namespace {

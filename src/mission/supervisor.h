@@ -21,7 +21,7 @@
 // retract instead: a blocked vehicle has no working laser, so it must not drive.
 //
 // No clock, no randomness, no printing: time is Observation::time_us. Figures in reasons
-// have two decimals (mission/reason_text.h), so traces are byte-identical everywhere.
+// have two decimals (base/reason_text.h), so traces are byte-identical everywhere.
 #pragma once
 
 #include <cstdint>

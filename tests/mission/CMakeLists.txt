@@ -1,5 +1,4 @@
 adit_add_test(mission_test
-  reason_text_test.cc
   state_chart_test.cc
   supervisor_laser_scan_exit_test.cc
   supervisor_test.cc

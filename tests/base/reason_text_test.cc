@@ -1,10 +1,10 @@
-// Tests of the figure spelling in reason sentences (mission/reason_text.h): fixed two
+// Tests of the figure spelling in reason sentences (base/reason_text.h): fixed two
 // decimals, correctly rounded from the exact binary value, no locale, one spelling of zero.
 #include <catch2/catch.hpp>
 
 #include <limits>
 
-#include "mission/reason_text.h"
+#include "base/reason_text.h"
 
 namespace adit {
 namespace {

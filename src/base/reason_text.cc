@@ -1,4 +1,4 @@
-#include "mission/reason_text.h"
+#include "base/reason_text.h"
 
 #include <charconv>
 #include <cmath>
