@@ -1,0 +1,60 @@
+// Coarse correlative scan matching: an exhaustive search over a window of poses around a
+// guess, scoring each by how well the scan's points land on a likelihood grid of the
+// reference. It gives the ICP refinement (slam/scan_matcher.h) a starting pose when there is
+// no odometry, or when odometry is off by more than ICP's basin of convergence.
+//
+// Source: E. Olson, "Real-time correlative scan matching", ICRA 2009, sections III-IV (the
+// single-resolution form; the window here is small enough not to need the two-level one).
+//   1. Grid: a raster of the reference, each cell holding exp(-d^2 / (2 sigma^2)) for the
+//      distance d to the nearest reference point (stamped within 3 sigma), quantised to
+//      0..255 so sums are exact integers; cropped to where the scan can land.
+//   2. For each yaw in the window: rotate the (subsampled) scan once, then for every point
+//      add its row of grid cells to an accumulator over all x-y offsets of the window.
+//   3. The best accumulator wins; ties go to the smaller offset from the guess, then to the
+//      first in loop order, so the answer is unique.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "base/pose2.h"
+#include "slam/point_cloud2.h"
+
+namespace adit {
+
+struct CorrelativeSearchParams {
+  double resolution_m = 0.1;        // grid cell and x-y step: half of ICP's ~0.2 m basin
+  double kernel_sigma_m = 0.1;      // likelihood blur: the scan's own point spacing at ~6 m
+  double window_xy_m = 0.6;         // half-width of the x-y window: 0.5 m/s robot, 1 s gap
+  double window_yaw_rad = 0.5;      // half-width of the yaw window (~29 degrees)
+  double yaw_step_rad = 0.025;      // moves a point at 4 m by one cell
+  std::int64_t points_max = 90;     // scan points scored (evenly subsampled): bounds the cost
+  std::int64_t cells_max = 1 << 22; // grid size bound (16 MiB at 4 B per cell)
+
+  template <class V>
+  void VisitFields(V& v) {
+    v.Field("resolution_m", resolution_m, "m", "grid cell and x-y step of the window");
+    v.Field("kernel_sigma_m", kernel_sigma_m, "m", "blur of the reference likelihood grid");
+    v.Field("window_xy_m", window_xy_m, "m", "half-width of the searched x-y window");
+    v.Field("window_yaw_rad", window_yaw_rad, "rad", "half-width of the searched yaw window");
+    v.Field("yaw_step_rad", yaw_step_rad, "rad", "yaw step of the window");
+    v.Field("points_max", points_max, "", "scan points scored, evenly subsampled");
+    v.Field("cells_max", cells_max, "", "largest likelihood grid built, in cells");
+  }
+  bool IsValid(std::string* why) const;
+};
+
+struct CorrelativeSearchResult {
+  Pose2 T_ref_scan;         // best pose of the window (the guess if !found)
+  double score = 0.0;       // mean likelihood of the scored points at that pose, 0..1
+  bool found = false;       // false: inputs empty or the grid would exceed cells_max
+  std::string failure;      // why not found
+};
+
+// Searches poses around T_ref_scan_guess. Points must be finite (slam/point_cloud2.h
+// FinitePoints); `params` must be valid.
+CorrelativeSearchResult CorrelativeSearch(const PointCloud2& reference, const PointCloud2& scan,
+                                          const Pose2& T_ref_scan_guess,
+                                          const CorrelativeSearchParams& params);
+
+}  // namespace adit

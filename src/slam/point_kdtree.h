@@ -1,0 +1,52 @@
+// A static 2-D k-d tree over a point cloud, for the scan matcher's closest-point queries.
+//
+// Source: J. L. Bentley, "Multidimensional binary search trees used for associative
+// searching", CACM 18(9), 1975; the build splits at the median of the wider axis.
+//   1. Build: recursively nth_element the points on the wider axis of their bounding box;
+//      ranges of at most kLeafSize points stay leaves.
+//   2. Query: descend to the query's side first, visit the far side only if the splitting
+//      line is no farther than the best distance so far.
+//
+// Ties are broken by the point's index in the input cloud (smaller wins), and the build's
+// comparator is a total order (coordinate, then index), so a query's answer does not depend
+// on the standard library's nth_element: results are the same on every compiler.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace adit {
+
+struct PointNeighbor {
+  int index = -1;             // index into the input cloud; -1 if none
+  double distance2_m2 = 0.0;  // squared distance to the query
+};
+
+class PointKdTree {
+ public:
+  explicit PointKdTree(const std::vector<Eigen::Vector2d>& points_m);
+
+  // The nearest point within sqrt(distance2_m2_max) of `query_m`, or index -1.
+  PointNeighbor Nearest(const Eigen::Vector2d& query_m, double distance2_m2_max) const;
+
+  // Up to `k` (<= kMaxK) nearest points within sqrt(distance2_m2_max), nearest first;
+  // returns how many were written to `out`.
+  int KNearest(const Eigen::Vector2d& query_m, int k, double distance2_m2_max,
+               PointNeighbor* out) const;
+
+  static constexpr int kMaxK = 16;
+
+ private:
+  static constexpr int kLeafSize = 6;
+  struct Best;  // a bounded, sorted list of candidates
+
+  void Build(int lo, int hi);
+  void Search(int lo, int hi, const Eigen::Vector2d& query_m, Best* best) const;
+
+  std::vector<Eigen::Vector2d> points_m_;  // in tree order
+  std::vector<int> ids_;                   // input index of each tree-order point
+  std::vector<unsigned char> axis_;        // split axis of the node whose median is here
+};
+
+}  // namespace adit

@@ -1,0 +1,346 @@
+#include "slam/scan_matcher.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+
+#include "base/check.h"
+#include "slam/point_kdtree.h"
+
+namespace adit {
+namespace {
+
+// Step 2: the reference with its closest-point index and line normals.
+struct ReferenceModel {
+  explicit ReferenceModel(const PointCloud2& cloud) : cloud(cloud), tree(cloud.points_m) {}
+  const PointCloud2& cloud;
+  PointKdTree tree;
+  std::vector<Eigen::Vector2d> normals;  // unit normal, or zero where no line fits
+  std::vector<unsigned char> isolated;   // 1: too few neighbours to be matched at all
+};
+
+// The unit normal of the line through the neighbours of reference point `index`; zero if
+// they do not lie on a line (a corner); NaN if there are fewer than three (isolated).
+Eigen::Vector2d LineNormal(const ReferenceModel& model, int index, const ScanMatchParams& p) {
+  PointNeighbor neighbors[PointKdTree::kMaxK];
+  const int k = static_cast<int>(std::min<std::int64_t>(p.normal_neighbors, PointKdTree::kMaxK));
+  const int count = model.tree.KNearest(model.cloud.points_m[index], k,
+                                        p.normal_radius_m * p.normal_radius_m, neighbors);
+  if (count < 3) return Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
+  Eigen::Vector2d mean_m = Eigen::Vector2d::Zero();
+  for (int i = 0; i < count; ++i) mean_m += model.cloud.points_m[neighbors[i].index];
+  mean_m /= count;
+  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
+  for (int i = 0; i < count; ++i) {
+    const Eigen::Vector2d d = model.cloud.points_m[neighbors[i].index] - mean_m;
+    scatter += d * d.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen;
+  eigen.computeDirect(scatter);
+  const Eigen::Vector2d lambda = eigen.eigenvalues();  // ascending
+  if (!(lambda(1) > 0.0) || lambda(0) > p.line_ratio_max * lambda(1)) {
+    return Eigen::Vector2d::Zero();  // a corner or a blob: point-to-point is safer
+  }
+  return eigen.eigenvectors().col(0).normalized();
+}
+
+void ComputeNormals(const ScanMatchParams& params, ReferenceModel* model) {
+  model->normals.resize(model->cloud.points_m.size());
+  model->isolated.resize(model->cloud.points_m.size());
+  for (int i = 0; i < model->cloud.size(); ++i) {
+    const Eigen::Vector2d normal = LineNormal(*model, i, params);
+    // An isolated point is a sparse sample (a far wall at grazing incidence): the scan's
+    // closest point to it is a different sample, so a point-to-point pull there is
+    // spurious -- in a featureless corridor it would invent a constraint along the axis.
+    model->isolated[i] = normal.allFinite() ? 0 : 1;
+    model->normals[i] = normal.allFinite() ? normal : Eigen::Vector2d::Zero();
+  }
+}
+
+// Step 4's normal equations at T, in scan-frame coordinates (dx_m, dy_m, dyaw_rad).
+struct NormalSystem {
+  Eigen::Matrix3d H = Eigen::Matrix3d::Zero();  // sum of J^T J
+  Eigen::Vector3d g = Eigen::Vector3d::Zero();  // sum of J^T r
+  double sum_r2_m2 = 0.0;
+  int rows = 0;
+  int matches = 0;
+  int inliers = 0;  // scan points within inlier_distance_m
+};
+
+NormalSystem BuildSystem(const ReferenceModel& model, const PointCloud2& scan, const Pose2& T,
+                         double gate_m, const ScanMatchParams& params) {
+  NormalSystem system;
+  const double c = std::cos(T.yaw_rad);
+  const double s = std::sin(T.yaw_rad);
+  const Eigen::Matrix2d R = (Eigen::Matrix2d() << c, -s, s, c).finished();
+  const Eigen::Vector2d t(T.x_m, T.y_m);
+  const double query_m = std::max(gate_m, params.inlier_distance_m);
+  for (const Eigen::Vector2d& p : scan.points_m) {
+    const Eigen::Vector2d q = R * p + t;
+    const PointNeighbor nn = model.tree.Nearest(q, query_m * query_m);
+    if (nn.index < 0) continue;
+    if (nn.distance2_m2 <= params.inlier_distance_m * params.inlier_distance_m) ++system.inliers;
+    if (nn.distance2_m2 > gate_m * gate_m || model.isolated[nn.index] != 0) continue;
+    ++system.matches;
+    const Eigen::Vector2d e = q - model.cloud.points_m[nn.index];
+    const Eigen::Vector2d perp(-p.y(), p.x());  // d(R p)/d(yaw), in the scan frame
+    const Eigen::Vector2d& n = model.normals[nn.index];
+    if (n.x() != 0.0 || n.y() != 0.0) {  // point-to-line (Censi 2008)
+      const Eigen::Vector2d n_scan = R.transpose() * n;
+      const Eigen::Vector3d J(n_scan.x(), n_scan.y(), n_scan.dot(perp));
+      const double r = n.dot(e);
+      system.H += J * J.transpose();
+      system.g += J * r;
+      system.sum_r2_m2 += r * r;
+      system.rows += 1;
+    } else {  // point-to-point (Besl and McKay 1992): J = R [I | perp]
+      Eigen::Matrix<double, 2, 3> J_local;
+      J_local << 1.0, 0.0, perp.x(), 0.0, 1.0, perp.y();
+      system.H += J_local.transpose() * J_local;
+      system.g += J_local.transpose() * (R.transpose() * e);
+      system.sum_r2_m2 += e.squaredNorm();
+      system.rows += 2;
+    }
+  }
+  return system;
+}
+
+// Step 5: eigen-analysis of the normal matrix with rotation in metres (x L).
+struct Degeneracy {
+  Eigen::Matrix3d V = Eigen::Matrix3d::Identity();  // scaled eigenvectors, columns
+  Eigen::Vector3d lambda = Eigen::Vector3d::Zero(); // scaled eigenvalues, ascending
+  Eigen::Vector3d per_row = Eigen::Vector3d::Zero();
+  bool weak[3] = {true, true, true};
+  int count = 3;
+};
+
+Degeneracy Analyse(const NormalSystem& system, double L_m, const ScanMatchParams& params) {
+  Degeneracy d;
+  if (system.rows == 0) return d;
+  const Eigen::Vector3d inv_scale(1.0, 1.0, 1.0 / L_m);
+  const Eigen::Matrix3d H_scaled = inv_scale.asDiagonal() * system.H * inv_scale.asDiagonal();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(H_scaled);
+  ADIT_CHECK(eigen.info() == Eigen::Success);
+  d.V = eigen.eigenvectors();
+  d.lambda = eigen.eigenvalues().cwiseMax(0.0);  // PSD by construction; clip round-off
+  d.per_row = d.lambda / static_cast<double>(system.rows);
+  d.count = 0;
+  for (int k = 0; k < 3; ++k) {
+    d.weak[k] = d.per_row(k) < params.degeneracy_eigen_min;
+    d.count += d.weak[k] ? 1 : 0;
+  }
+  return d;
+}
+
+// Gauss-Newton in the scaled eigenbasis, leaving out weak directions (Zhang et al. 2016):
+// the pose does not move where the scan does not constrain it. Returns the scaled step.
+Eigen::Vector3d DegeneracyAwareStep(const NormalSystem& system, const Degeneracy& d, double L_m) {
+  const Eigen::Vector3d g_scaled(system.g(0), system.g(1), system.g(2) / L_m);
+  Eigen::Vector3d step_scaled = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) {
+    if (d.weak[k]) continue;
+    step_scaled -= d.V.col(k) * (d.V.col(k).dot(g_scaled) / d.lambda(k));
+  }
+  return step_scaled;
+}
+
+struct IcpRun {
+  Pose2 T_ref_scan;
+  bool converged = false;
+  int iterations = 0;
+  NormalSystem system;  // of the last iteration
+  Degeneracy degeneracy;
+  std::string failure;
+};
+
+IcpRun RunIcp(const ReferenceModel& model, const PointCloud2& scan, const Pose2& start,
+              double L_m, const ScanMatchParams& params) {
+  IcpRun run;
+  run.T_ref_scan = start;
+  double gate_m = params.correspondence_m_max;
+  for (int it = 0; it < params.iterations_max; ++it) {
+    run.iterations = it + 1;
+    run.system = BuildSystem(model, scan, run.T_ref_scan, gate_m, params);
+    if (run.system.matches < params.points_min) {
+      run.failure = "only " + std::to_string(run.system.matches) + " of " +
+                    std::to_string(scan.size()) + " scan points have a reference point within " +
+                    std::to_string(gate_m) + " m";
+      return run;
+    }
+    run.degeneracy = Analyse(run.system, L_m, params);
+    if (run.degeneracy.count == 3) {
+      run.failure = "degenerate in all three directions: the scan constrains nothing";
+      return run;
+    }
+    const Eigen::Vector3d step_scaled = DegeneracyAwareStep(run.system, run.degeneracy, L_m);
+    run.T_ref_scan = run.T_ref_scan * Pose2{step_scaled(0), step_scaled(1), step_scaled(2) / L_m};
+    const double rms_m = std::sqrt(run.system.sum_r2_m2 / run.system.rows);
+    const double next_gate_m = std::clamp(params.gate_rms_factor * rms_m,
+                                          params.correspondence_m_min, gate_m);
+    const bool gate_settled = next_gate_m == gate_m;
+    gate_m = next_gate_m;
+    if (step_scaled.norm() < params.convergence_m && gate_settled) {
+      run.converged = true;
+      return run;
+    }
+  }
+  run.failure = "ICP did not converge in " + std::to_string(params.iterations_max) + " iterations";
+  return run;
+}
+
+double RotationLength(const PointCloud2& scan, const ScanMatchParams& params) {
+  if (params.rotation_length_m > 0.0) return params.rotation_length_m;
+  double sum_m2 = 0.0;
+  for (const Eigen::Vector2d& p : scan.points_m) sum_m2 += p.squaredNorm();
+  return std::max(0.1, std::sqrt(sum_m2 / scan.size()));  // floor: a scan hugging the laser
+}
+
+double InlierFraction(const IcpRun& run, const PointCloud2& scan) {
+  return static_cast<double>(run.system.inliers) / static_cast<double>(scan.size());
+}
+
+// Step 6's choice: a usable run beats a failed one, then more inliers, then a lower RMS.
+bool Better(const IcpRun& a, const IcpRun& b, const PointCloud2& scan) {
+  if (a.failure.empty() != b.failure.empty()) return a.failure.empty();
+  const double fa = InlierFraction(a, scan);
+  const double fb = InlierFraction(b, scan);
+  if (fa != fb) return fa > fb;
+  return a.system.sum_r2_m2 * b.system.rows < b.system.sum_r2_m2 * a.system.rows;
+}
+
+}  // namespace
+
+namespace {
+
+// Step 7: information in (dx_m, dy_m, dyaw_rad). Scaled: sum of lambda_k / sigma^2 v v^T
+// over constrained directions, 1 / degenerate_sigma^2 v v^T over weak ones; unscaled by
+// S = diag(1, 1, L) (x_scaled = S x, so I = S I_scaled S).
+Eigen::Matrix3d Information(const IcpRun& run, double L_m, const ScanMatchParams& params) {
+  const double rms_m = std::sqrt(run.system.sum_r2_m2 / run.system.rows);
+  const double sigma_m = std::max(rms_m, params.range_sigma_m);
+  const double weak_information = 1.0 / (params.degenerate_sigma_m * params.degenerate_sigma_m);
+  Eigen::Matrix3d I_scaled = Eigen::Matrix3d::Zero();
+  for (int k = 0; k < 3; ++k) {
+    const double value = run.degeneracy.weak[k]
+                             ? std::min(weak_information, run.degeneracy.lambda(k) /
+                                                              (sigma_m * sigma_m))
+                             : run.degeneracy.lambda(k) / (sigma_m * sigma_m);
+    I_scaled += value * run.degeneracy.V.col(k) * run.degeneracy.V.col(k).transpose();
+  }
+  const Eigen::Vector3d scale(1.0, 1.0, L_m);
+  Eigen::Matrix3d information = scale.asDiagonal() * I_scaled * scale.asDiagonal();
+  information = 0.5 * (information + information.transpose()).eval();
+  return information;
+}
+
+ScanMatchResult Failure(const Pose2& guess, std::string why) {
+  ScanMatchResult result;
+  result.T_ref_scan = guess;
+  result.failure = std::move(why);
+  return result;
+}
+
+ScanMatchResult ToResult(const IcpRun& run, const PointCloud2& scan, const Pose2& guess,
+                         double L_m, const ScanMatchParams& params) {
+  ScanMatchResult result;
+  result.iterations = run.iterations;
+  result.rotation_length_m = L_m;
+  result.correspondences = run.system.matches;
+  result.inlier_fraction = InlierFraction(run, scan);
+  if (run.system.rows > 0) result.rms_m = std::sqrt(run.system.sum_r2_m2 / run.system.rows);
+  result.eigenvalues_per_row = run.degeneracy.per_row;
+  result.degenerate_count = run.degeneracy.count;
+  result.degenerate = run.degeneracy.count > 0;
+  result.degenerate_direction = run.degeneracy.V.col(0);  // the smallest eigenvalue's
+  result.failure = run.failure;
+  if (result.failure.empty() && result.inlier_fraction < params.inlier_fraction_min) {
+    result.failure = "only " + std::to_string(result.inlier_fraction) +
+                     " of the scan fits the reference within inlier_distance_m";
+  }
+  result.converged = run.converged && result.failure.empty();
+  if (!result.failure.empty()) {
+    result.T_ref_scan = guess;  // the caller falls back on odometry
+    return result;
+  }
+  result.T_ref_scan = run.T_ref_scan;
+  result.information = Information(run, L_m, params);
+  return result;
+}
+
+}  // namespace
+
+bool ScanMatchParams::IsValid(std::string* why) const {
+  auto fail = [why](const char* text) {
+    if (why != nullptr) *why = text;
+    return false;
+  };
+  if (iterations_max < 1 || iterations_max > 1000) return fail("iterations_max must be in [1, 1000]");
+  if (points_min < 3) return fail("points_min must be >= 3 (three unknowns)");
+  if (!(correspondence_m_min > 0.0)) return fail("correspondence_m_min must be > 0");
+  if (!(correspondence_m_max >= correspondence_m_min))
+    return fail("correspondence_m_max must be >= correspondence_m_min");
+  if (!(gate_rms_factor > 0.0)) return fail("gate_rms_factor must be > 0");
+  if (normal_neighbors < 3 || normal_neighbors > PointKdTree::kMaxK)
+    return fail("normal_neighbors must be in [3, 16]");
+  if (!(normal_radius_m > 0.0)) return fail("normal_radius_m must be > 0");
+  if (!(line_ratio_max >= 0.0 && line_ratio_max < 1.0)) return fail("line_ratio_max must be in [0, 1)");
+  if (!(convergence_m > 0.0)) return fail("convergence_m must be > 0");
+  if (!(inlier_distance_m > 0.0)) return fail("inlier_distance_m must be > 0");
+  if (!(inlier_fraction_min >= 0.0 && inlier_fraction_min <= 1.0))
+    return fail("inlier_fraction_min must be in [0, 1]");
+  if (!(range_sigma_m > 0.0)) return fail("range_sigma_m must be > 0");
+  if (!(rotation_length_m >= 0.0)) return fail("rotation_length_m must be >= 0");
+  if (!(degeneracy_eigen_min >= 0.0)) return fail("degeneracy_eigen_min must be >= 0");
+  if (!(degenerate_sigma_m > 0.0)) return fail("degenerate_sigma_m must be > 0");
+  if (!(poor_fit_inlier_fraction >= 0.0 && poor_fit_inlier_fraction <= 1.0))
+    return fail("poor_fit_inlier_fraction must be in [0, 1]");
+  return correlative.IsValid(why);
+}
+
+ScanMatchResult MatchScans(const PointCloud2& reference, const PointCloud2& scan,
+                           const Pose2& T_ref_scan_guess, const ScanMatchParams& params) {
+  ADIT_CHECK(params.IsValid(nullptr));
+  const Pose2& guess = T_ref_scan_guess;
+  if (!std::isfinite(guess.x_m) || !std::isfinite(guess.y_m) || !std::isfinite(guess.yaw_rad)) {
+    return Failure(guess, "the guess is not finite");
+  }
+  const PointCloud2 scan_clean = FinitePoints(scan);  // step 1
+  const PointCloud2 reference_clean = FinitePoints(reference);
+  if (scan_clean.size() < params.points_min || reference_clean.size() < params.points_min) {
+    return Failure(guess, "too few points: scan " + std::to_string(scan_clean.size()) +
+                              ", reference " + std::to_string(reference_clean.size()) +
+                              ", points_min " + std::to_string(params.points_min));
+  }
+  ReferenceModel model(reference_clean);  // step 2
+  ComputeNormals(params, &model);
+  const double L_m = RotationLength(scan_clean, params);
+  Pose2 start = guess;  // step 3
+  bool searched = false;
+  if (params.correlative_always) {
+    const CorrelativeSearchResult search =
+        CorrelativeSearch(reference_clean, scan_clean, guess, params.correlative);
+    if (search.found) start = search.T_ref_scan;
+    searched = true;
+  }
+  IcpRun run = RunIcp(model, scan_clean, start, L_m, params);  // steps 4-5
+  if (!searched && params.correlative_on_poor_fit &&  // step 6
+      (!run.failure.empty() || InlierFraction(run, scan_clean) < params.poor_fit_inlier_fraction)) {
+    const CorrelativeSearchResult search =
+        CorrelativeSearch(reference_clean, scan_clean, guess, params.correlative);
+    if (search.found) {
+      IcpRun retry = RunIcp(model, scan_clean, search.T_ref_scan, L_m, params);
+      if (Better(retry, run, scan_clean)) run = std::move(retry);
+    }
+    searched = true;
+  }
+  ScanMatchResult result = ToResult(run, scan_clean, guess, L_m, params);  // step 7
+  result.used_correlative_search = searched;
+  return result;
+}
+
+}  // namespace adit

@@ -1,0 +1,121 @@
+// 2-D scan matching: the pose of a laser scan relative to a reference (the previous scan, or
+// recent scans stacked in the newest one's frame), with the information of that pose for a
+// pose-graph edge, degeneracy detection, and failures as values.
+//
+// Sources: the Groundhog mine-mapping papers (Thrun et al., "A system for volumetric robotic
+// mapping of abandoned mines", ICRA 2003, sec. II-A: scan-to-recent-scans alignment by
+// iterating closest points and minimising the quadratic distance, i.e. ICP, P. Besl and
+// N. McKay, PAMI 1992); point-to-line residuals as in A. Censi, "An ICP variant using a
+// point-to-line metric", ICRA 2008; coarse correlative initialisation after E. Olson, ICRA
+// 2009 (slam/correlative_search.h); degeneracy by eigen-analysis of the normal equations and
+// no update along weak directions after J. Zhang, M. Kaess, S. Singh, "On degeneracy of
+// optimization-based state estimation problems", ICRA 2016. Details: docs/scan_matching.md.
+//
+//   1. Clean: keep finite points; fewer than points_min in scan or reference is a failure.
+//   2. Reference model: a k-d tree, and for each reference point the normal of the line
+//      through its neighbours, if they lie on one (else it is matched point-to-point).
+//   3. Start: the guess, or the best pose of a correlative search around it.
+//   4. ICP: closest point within a gate that shrinks with the fit; one Gauss-Newton step
+//      on the squared point-to-line (or point-to-point) distances, in the scan frame
+//      (T <- T * Exp(delta)); no step along a degenerate direction (5); stop when the step
+//      is below convergence_m, or after iterations_max.
+//   5. Degeneracy: rotation scaled by a characteristic length L (the scan's RMS radius), so
+//      all three directions are in metres; an eigenvalue of the scaled normal matrix per
+//      residual row below degeneracy_eigen_min marks its eigenvector degenerate.
+//   6. A poor fit (few inliers) from the guess retries from a correlative search; the better
+//      fit wins.
+//   7. Information: the normal matrix over sigma^2 (sigma = max(RMS residual, range_sigma_m)),
+//      with degenerate directions given degenerate_sigma_m instead, so odometry dominates.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "base/pose2.h"
+#include "slam/correlative_search.h"
+#include "slam/point_cloud2.h"
+
+namespace adit {
+
+struct ScanMatchParams {
+  std::int64_t iterations_max = 30;      // ICP iterations; from a good guess 5-10 suffice
+  std::int64_t points_min = 20;          // fewer real points cannot fix 3 DOF robustly
+  double correspondence_m_max = 0.5;     // first gate: guess error odometry leaves in one step
+  double correspondence_m_min = 0.05;    // gate floor: laser noise plus point spacing
+  double gate_rms_factor = 3.0;          // gate follows 3 x RMS residual once the fit is good
+  std::int64_t normal_neighbors = 5;     // points fitting each reference line
+  double normal_radius_m = 2.0;          // far beams on one wall are sparse, still one line
+  double line_ratio_max = 0.05;          // scatter ratio (minor/major) still called a line
+  double convergence_m = 1e-5;           // scaled step norm that counts as converged
+  double inlier_distance_m = 0.1;        // a scan point this close to the reference fits
+  double inlier_fraction_min = 0.3;      // fewer fitting points: the match is a failure
+  double range_sigma_m = 0.02;           // floor of the residual sigma (SICK LMS ~1-2 cm)
+  double rotation_length_m = 0.0;        // L of step 5; 0 = the scan's RMS radius
+  double degeneracy_eigen_min = 0.02;    // per-row scaled eigenvalue below: degenerate
+  double degenerate_sigma_m = 10.0;      // sigma put on a degenerate direction (scaled)
+  bool correlative_always = false;       // search before ICP on every match (no odometry)
+  bool correlative_on_poor_fit = true;   // search when ICP from the guess fits poorly
+  double poor_fit_inlier_fraction = 0.7; // below this fraction of inliers a fit is poor
+  CorrelativeSearchParams correlative;
+
+  template <class V>
+  void VisitFields(V& v);
+  bool IsValid(std::string* why) const;
+};
+
+struct ScanMatchResult {
+  Pose2 T_ref_scan;                  // the scan's pose in the reference frame
+  bool converged = false;            // ICP stopped on a small step, within iterations_max
+  int iterations = 0;                // ICP iterations of the winning run
+  // Information of T_ref_scan for perturbations T_ref_scan * Exp(dx_m, dy_m, dyaw_rad) in
+  // the scan frame (the g2o EDGE_SE2 convention); symmetric positive semi-definite.
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+  bool degenerate = false;           // at least one direction is unconstrained
+  int degenerate_count = 0;          // how many of the three
+  // The weakest direction, a unit vector in scaled scan-frame coordinates
+  // (dx_m, dy_m, rotation_length_m * dyaw_rad); meaningful when degenerate.
+  Eigen::Vector3d degenerate_direction = Eigen::Vector3d::Zero();
+  Eigen::Vector3d eigenvalues_per_row = Eigen::Vector3d::Zero();  // ascending, scaled
+  double rotation_length_m = 0.0;    // the L used
+  double rms_m = 0.0;                // RMS residual of the final correspondences
+  double inlier_fraction = 0.0;      // scan points within inlier_distance_m at the end
+  int correspondences = 0;           // scan points matched in the last iteration
+  bool used_correlative_search = false;
+  std::string failure;               // empty on success; else why the result is unusable
+
+  bool ok() const { return failure.empty(); }
+};
+
+// Aligns `scan` to `reference` from T_ref_scan_guess (use the identity with no odometry and
+// set correlative_always). On failure (ok() false) T_ref_scan is the guess and the
+// information is zero: the caller falls back on odometry and flags it. `params` must be
+// valid (checked).
+ScanMatchResult MatchScans(const PointCloud2& reference, const PointCloud2& scan,
+                           const Pose2& T_ref_scan_guess, const ScanMatchParams& params);
+
+template <class V>
+void ScanMatchParams::VisitFields(V& v) {
+  v.Field("iterations_max", iterations_max, "", "ICP iterations at most");
+  v.Field("points_min", points_min, "", "fewest real points in scan and reference");
+  v.Field("correspondence_m_max", correspondence_m_max, "m", "first closest-point gate");
+  v.Field("correspondence_m_min", correspondence_m_min, "m", "smallest closest-point gate");
+  v.Field("gate_rms_factor", gate_rms_factor, "", "gate as a multiple of the RMS residual");
+  v.Field("normal_neighbors", normal_neighbors, "", "reference points fitting each line");
+  v.Field("normal_radius_m", normal_radius_m, "m", "radius of the line-fitting neighbourhood");
+  v.Field("line_ratio_max", line_ratio_max, "", "minor/major scatter still called a line");
+  v.Field("convergence_m", convergence_m, "m", "scaled ICP step that counts as converged");
+  v.Field("inlier_distance_m", inlier_distance_m, "m", "distance at which a scan point fits");
+  v.Field("inlier_fraction_min", inlier_fraction_min, "", "fewest fitting points, as a fraction");
+  v.Field("range_sigma_m", range_sigma_m, "m", "floor of the residual sigma");
+  v.Field("rotation_length_m", rotation_length_m, "m", "length scaling rotation; 0 = RMS radius");
+  v.Field("degeneracy_eigen_min", degeneracy_eigen_min, "", "per-row eigenvalue below: degenerate");
+  v.Field("degenerate_sigma_m", degenerate_sigma_m, "m", "sigma given to a degenerate direction");
+  v.Field("correlative_always", correlative_always, "", "correlative search before every ICP");
+  v.Field("correlative_on_poor_fit", correlative_on_poor_fit, "", "search when the fit is poor");
+  v.Field("poor_fit_inlier_fraction", poor_fit_inlier_fraction, "", "inlier fraction of a poor fit");
+  v.Group("correlative", correlative, "coarse correlative search (slam/correlative_search.h)");
+}
+
+}  // namespace adit

@@ -1,0 +1,160 @@
+// Tests of the scan matcher's edges (slam/scan_matcher.h) and its helpers: empty, all
+// max-range, NaN-filled and too-few-point scans give a failure value (never a crash) that
+// keeps the guess; the laser-to-points conversion (slam/point_cloud2.h) through a shifted
+// and an upside-down mount; the k-d tree (slam/point_kdtree.h) against brute force with
+// ties; the correlative search alone; parameter validation.
+#include <catch2/catch.hpp>
+
+#include <limits>
+
+#include "base/params.h"
+#include "scan_test_worlds.h"
+#include "slam/point_kdtree.h"
+#include "slam/scan_matcher.h"
+
+namespace adit {
+namespace {
+
+using testing::CastCloud;
+using testing::CastScan;
+
+void RequireFailure(const ScanMatchResult& r, const Pose2& guess) {
+  REQUIRE_FALSE(r.ok());
+  REQUIRE_FALSE(r.converged);
+  REQUIRE(r.T_ref_scan.x_m == guess.x_m);
+  REQUIRE(r.T_ref_scan.y_m == guess.y_m);
+  REQUIRE(r.T_ref_scan.yaw_rad == guess.yaw_rad);
+  REQUIRE(r.information.isZero(0.0));
+}
+
+TEST_CASE("Empty, all-max-range, NaN-filled and too-few-point scans fail without a crash") {
+  const testing::World world = testing::Room();
+  const PointCloud2 good = CastCloud(world, Pose2{});
+  const Pose2 guess{0.1, -0.2, 0.05};
+  const ScanMatchParams params;
+
+  LaserScan all_max = CastScan(world, Pose2{});
+  for (float& r : all_max.ranges_m) r = all_max.range_max_m;
+  LaserScan all_nan = all_max;
+  for (float& r : all_nan.ranges_m) r = std::numeric_limits<float>::quiet_NaN();
+  LaserScan all_zero = all_max;
+  for (float& r : all_zero.ranges_m) r = 0.0f;
+  LaserScan few = CastScan(world, Pose2{});
+  for (std::size_t i = 10; i < few.ranges_m.size(); ++i) few.ranges_m[i] = 0.0f;
+
+  for (const LaserScan& bad : {all_max, all_nan, all_zero, few}) {
+    const PointCloud2 cloud = ScanToPointCloud(bad, MountPose{});
+    CHECK(cloud.size() <= 10);
+    RequireFailure(MatchScans(good, cloud, guess, params), guess);  // as the scan
+    RequireFailure(MatchScans(cloud, good, guess, params), guess);  // as the reference
+  }
+  RequireFailure(MatchScans(PointCloud2{}, PointCloud2{}, guess, params), guess);
+  CHECK(MatchScans(good, PointCloud2{}, guess, params).failure.find("too few points") == 0);
+}
+
+TEST_CASE("NaN points in a cloud are dropped, a NaN guess fails, a far guess fails") {
+  const testing::World world = testing::Room();
+  const PointCloud2 a = CastCloud(world, Pose2{});
+  PointCloud2 b = CastCloud(world, Pose2{0.1, 0.0, 0.02});
+  const ScanMatchParams params;
+  for (int i = 0; i < b.size(); i += 3) b.points_m[i].x() = std::numeric_limits<double>::quiet_NaN();
+  const ScanMatchResult r = MatchScans(a, b, Pose2{}, params);
+  REQUIRE(r.ok());
+  CHECK(std::abs(r.T_ref_scan.x_m - 0.1) < 0.01);
+
+  const Pose2 nan_guess{std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0};
+  const ScanMatchResult n = MatchScans(a, b, nan_guess, params);
+  CHECK_FALSE(n.ok());
+  CHECK(n.information.isZero(0.0));
+
+  // 50 m away nothing overlaps, even for the correlative search: a failure, not a guess.
+  RequireFailure(MatchScans(a, CastCloud(world, Pose2{}), Pose2{50.0, 0.0, 0.0}, params),
+                 Pose2{50.0, 0.0, 0.0});
+}
+
+TEST_CASE("Scan points go through the mount: shifted, and upside down (mirrored)") {
+  LaserScan scan;
+  scan.angle_min_rad = -testing::kPi / 2.0;
+  scan.angle_increment_rad = testing::kPi / 2.0;  // beams at -90, 0, +90 degrees
+  scan.range_max_m = 10.0f;
+  scan.ranges_m = {1.0f, 2.0f, 10.0f};  // the last is "nothing within range"
+  MountPose mount;
+  mount.x_m = 0.5;
+  mount.z_m = 0.3;
+  const PointCloud2 shifted = ScanToPointCloud(scan, mount);
+  REQUIRE(shifted.size() == 2);
+  CHECK(shifted.points_m[0].x() == Approx(0.5).margin(1e-12));
+  CHECK(shifted.points_m[0].y() == Approx(-1.0));
+  CHECK(shifted.points_m[1].x() == Approx(2.5));
+  mount.roll_rad = testing::kPi;
+  const PointCloud2 flipped = ScanToPointCloud(scan, mount);
+  REQUIRE(flipped.size() == 2);
+  CHECK(flipped.points_m[0].y() == Approx(1.0));  // right becomes left
+
+  PointCloud2 stacked;
+  AppendTransformed(shifted, Pose2{1.0, 0.0, testing::kPi / 2.0}, &stacked);
+  REQUIRE(stacked.size() == 2);
+  CHECK(stacked.points_m[1].x() == Approx(1.0));
+  CHECK(stacked.points_m[1].y() == Approx(2.5));
+}
+
+TEST_CASE("The k-d tree answers as brute force does, ties to the smaller index") {
+  std::vector<Eigen::Vector2d> points;
+  for (int i = 0; i < 23; ++i) {
+    for (int j = 0; j < 17; ++j) points.emplace_back(0.25 * i, 0.25 * j);  // ties everywhere
+  }
+  points.push_back(points[40]);  // a duplicate: index 391 must lose to 40
+  const PointKdTree tree(points);
+  for (int q = 0; q < 400; ++q) {
+    const Eigen::Vector2d query(0.0625 * (q % 97) - 0.3, 0.05 * (q % 89) - 0.2);
+    for (int k : {1, 5}) {
+      std::vector<std::pair<double, int>> brute;
+      for (int i = 0; i < static_cast<int>(points.size()); ++i)
+        brute.emplace_back((points[i] - query).squaredNorm(), i);
+      std::sort(brute.begin(), brute.end());
+      PointNeighbor out[PointKdTree::kMaxK];
+      REQUIRE(tree.KNearest(query, k, 1e9, out) == k);
+      for (int i = 0; i < k; ++i) {
+        REQUIRE(out[i].index == brute[i].second);
+        REQUIRE(out[i].distance2_m2 == brute[i].first);
+      }
+    }
+  }
+  CHECK(tree.Nearest(points[40], 0.0).index == 40);
+  CHECK(tree.Nearest(Eigen::Vector2d(100.0, 100.0), 1.0).index == -1);
+}
+
+TEST_CASE("The correlative search alone lands within a cell of a known offset") {
+  const testing::World world = testing::Room();
+  const Pose2 T_a_b{-0.42, 0.37, 0.3};
+  const PointCloud2 a = CastCloud(world, Pose2{});
+  const PointCloud2 b = CastCloud(world, T_a_b);
+  const CorrelativeSearchParams params;
+  const CorrelativeSearchResult r = CorrelativeSearch(a, b, Pose2{}, params);
+  REQUIRE(r.found);
+  CHECK(std::abs(r.T_ref_scan.x_m - T_a_b.x_m) <= params.resolution_m);
+  CHECK(std::abs(r.T_ref_scan.y_m - T_a_b.y_m) <= params.resolution_m);
+  CHECK(std::abs(r.T_ref_scan.yaw_rad - T_a_b.yaw_rad) <= params.yaw_step_rad);
+  CHECK(r.score > 0.5);
+  CHECK_FALSE(CorrelativeSearch(a, PointCloud2{}, Pose2{}, params).found);
+}
+
+TEST_CASE("Parameters: defaults valid, every field described, bad values named") {
+  ScanMatchParams params;
+  std::string why;
+  REQUIRE(params.IsValid(&why));
+  const ParamGroup tree = DescribeParams(params, "scan_matcher");
+  CHECK(tree.fields.size() == 18);
+  REQUIRE(tree.groups.size() == 1);
+  CHECK(tree.groups[0].fields.size() == 7);
+  params.points_min = 2;
+  CHECK_FALSE(params.IsValid(&why));
+  CHECK(why.find("points_min") == 0);
+  params = ScanMatchParams{};
+  params.correlative.yaw_step_rad = 0.0;
+  CHECK_FALSE(params.IsValid(&why));
+  CHECK(why.find("correlative.yaw_step_rad") == 0);
+}
+
+}  // namespace
+}  // namespace adit

@@ -1,0 +1,168 @@
+// Tests of the scan matcher (slam/scan_matcher.h) on exact ray-cast scans of small worlds
+// (scan_test_worlds.h): the laws Match(a, a) = identity and Match(a, b) = Match(b, a)^-1,
+// recovery of known offsets with a guess and from none (correlative search), degeneracy of a
+// featureless corridor (right direction, no motion along it, inflated covariance there), and
+// an information matrix that is symmetric positive semi-definite.
+#include <catch2/catch.hpp>
+
+#include <Eigen/Eigenvalues>
+
+#include "scan_test_worlds.h"
+#include "slam/scan_matcher.h"
+
+namespace adit {
+namespace {
+
+using testing::CastCloud;
+
+// The pose error of `estimate` against `truth`: translation in metres, yaw in radians.
+struct PoseError {
+  double translation_m;
+  double yaw_rad;
+};
+PoseError ErrorOf(const Pose2& estimate, const Pose2& truth) {
+  const Pose2 d = Between(truth, estimate);
+  return {std::hypot(d.x_m, d.y_m), std::abs(d.yaw_rad)};
+}
+
+void RequirePsd(const Eigen::Matrix3d& information) {
+  REQUIRE((information - information.transpose()).cwiseAbs().maxCoeff() == 0.0);
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(information);
+  REQUIRE(eigen.info() == Eigen::Success);
+  REQUIRE(eigen.eigenvalues().maxCoeff() > 0.0);
+  REQUIRE(eigen.eigenvalues().minCoeff() >= -1e-9 * eigen.eigenvalues().maxCoeff());
+}
+
+TEST_CASE("Matching a scan to itself gives the identity, converged") {
+  const ScanMatchParams params;
+  for (const testing::World& world : {testing::Room(), testing::LCorridor()}) {
+    const PointCloud2 a = CastCloud(world, Pose2{0.5, -0.2, 0.3});
+    const ScanMatchResult r = MatchScans(a, a, Pose2{}, params);
+    REQUIRE(r.ok());
+    REQUIRE(r.converged);
+    REQUIRE(r.iterations <= 2);
+    CHECK(std::abs(r.T_ref_scan.x_m) < 1e-9);
+    CHECK(std::abs(r.T_ref_scan.y_m) < 1e-9);
+    CHECK(std::abs(r.T_ref_scan.yaw_rad) < 1e-9);
+    CHECK(r.rms_m < 1e-6);
+    CHECK_FALSE(r.degenerate);
+  }
+}
+
+TEST_CASE("A known offset is recovered from a guess that is off by 15 cm and 2 degrees") {
+  const Pose2 T_world_a{0.0, 0.0, 0.1};
+  const Pose2 T_a_b{0.35, -0.2, 0.12};
+  for (const testing::World& world : {testing::Room(), testing::LCorridor()}) {
+    const PointCloud2 a = CastCloud(world, T_world_a);
+    const PointCloud2 b = CastCloud(world, T_world_a * T_a_b);
+    ScanMatchParams params;
+    params.correlative_on_poor_fit = false;  // ICP alone must do it
+    const ScanMatchResult r = MatchScans(a, b, T_a_b * Pose2{-0.1, 0.11, -0.035}, params);
+    REQUIRE(r.ok());
+    CHECK(r.converged);
+    CHECK_FALSE(r.used_correlative_search);
+    const PoseError e = ErrorOf(r.T_ref_scan, T_a_b);
+    CHECK(e.translation_m < 0.01);
+    CHECK(e.yaw_rad < 0.003);
+    CHECK(r.inlier_fraction > 0.7);
+  }
+}
+
+TEST_CASE("With no guess, the correlative search finds an offset ICP alone misses") {
+  const testing::World world = testing::LCorridor();
+  const Pose2 T_world_a{0.0, 0.0, 0.0};
+  const Pose2 T_a_b{0.55, -0.5, -0.45};  // found by probing: ICP from identity fails here
+  const PointCloud2 a = CastCloud(world, T_world_a);
+  const PointCloud2 b = CastCloud(world, T_world_a * T_a_b);
+  ScanMatchParams icp_only;
+  icp_only.correlative_on_poor_fit = false;
+  const ScanMatchResult plain = MatchScans(a, b, Pose2{}, icp_only);
+  const bool plain_recovered = plain.ok() && ErrorOf(plain.T_ref_scan, T_a_b).translation_m < 0.01;
+  CHECK_FALSE(plain_recovered);  // else this case would not show the search's worth
+
+  ScanMatchParams always;
+  always.correlative_always = true;
+  ScanMatchParams on_poor_fit;  // the default: searched because the fit from identity is poor
+  for (const ScanMatchParams& params : {always, on_poor_fit}) {
+    const ScanMatchResult r = MatchScans(a, b, Pose2{}, params);
+    REQUIRE(r.ok());
+    CHECK(r.converged);
+    CHECK(r.used_correlative_search);
+    const PoseError e = ErrorOf(r.T_ref_scan, T_a_b);
+    CHECK(e.translation_m < 0.01);
+    CHECK(e.yaw_rad < 0.003);
+  }
+}
+
+TEST_CASE("Match(a, b) is the inverse of Match(b, a)") {
+  const ScanMatchParams params;
+  const Pose2 T_world_a{0.2, 0.1, -0.2};
+  const Pose2 T_a_b{0.3, 0.15, -0.08};
+  for (const testing::World& world : {testing::Room(), testing::LCorridor()}) {
+    const PointCloud2 a = CastCloud(world, T_world_a);
+    const PointCloud2 b = CastCloud(world, T_world_a * T_a_b);
+    const ScanMatchResult ab = MatchScans(a, b, Pose2{}, params);
+    const ScanMatchResult ba = MatchScans(b, a, Pose2{}, params);
+    REQUIRE(ab.ok());
+    REQUIRE(ba.ok());
+    const PoseError loop = ErrorOf(ab.T_ref_scan * ba.T_ref_scan, Pose2{});
+    CHECK(loop.translation_m < 0.005);
+    CHECK(loop.yaw_rad < 0.002);
+    CHECK(ErrorOf(ab.T_ref_scan, T_a_b).translation_m < 0.01);
+  }
+}
+
+TEST_CASE("A featureless corridor is degenerate along its axis, and the match does not move there") {
+  const testing::World world = testing::StraightCorridor();
+  const Pose2 T_world_a{0.0, 0.3, 0.05};
+  const Pose2 T_a_b{0.5, -0.2, 0.06};
+  const PointCloud2 a = CastCloud(world, T_world_a);
+  const PointCloud2 b = CastCloud(world, T_world_a * T_a_b);
+  const Pose2 guess = T_a_b * Pose2{0.4, 0.1, 0.03};
+  const ScanMatchParams params;
+  const ScanMatchResult r = MatchScans(a, b, guess, params);
+  REQUIRE(r.ok());
+  REQUIRE(r.degenerate);
+  CHECK(r.degenerate_count == 1);
+  // The corridor axis, world x, in the reference frame a; then in the scan frame b.
+  const double axis_in_a_rad = -T_world_a.yaw_rad;
+  const double axis_in_b_rad = axis_in_a_rad - r.T_ref_scan.yaw_rad;
+  const Eigen::Vector3d axis_b(std::cos(axis_in_b_rad), std::sin(axis_in_b_rad), 0.0);
+  CHECK(std::abs(r.degenerate_direction.dot(axis_b)) > 0.999);
+  // No motion along the axis: the estimate keeps the guess's position along it...
+  const Eigen::Vector2d axis_a(std::cos(axis_in_a_rad), std::sin(axis_in_a_rad));
+  const Eigen::Vector2d moved(r.T_ref_scan.x_m - guess.x_m, r.T_ref_scan.y_m - guess.y_m);
+  CHECK(std::abs(moved.dot(axis_a)) < 1e-3);
+  // ...and corrects the two constrained directions: across the corridor, and yaw.
+  const Eigen::Vector2d error(r.T_ref_scan.x_m - T_a_b.x_m, r.T_ref_scan.y_m - T_a_b.y_m);
+  const Eigen::Vector2d across_a(-axis_a.y(), axis_a.x());
+  CHECK(std::abs(error.dot(across_a)) < 0.005);
+  CHECK(std::abs(WrapAngle(r.T_ref_scan.yaw_rad - T_a_b.yaw_rad)) < 0.003);
+  // The covariance is inflated along the axis: information there is 1 / degenerate_sigma^2.
+  const Eigen::Vector3d axis_unscaled(axis_b.x(), axis_b.y(), 0.0);
+  const double along = axis_unscaled.dot(r.information * axis_unscaled);
+  const double across = Eigen::Vector3d(-axis_b.y(), axis_b.x(), 0.0).dot(
+      r.information * Eigen::Vector3d(-axis_b.y(), axis_b.x(), 0.0));
+  CHECK(along <= 1.01 / (params.degenerate_sigma_m * params.degenerate_sigma_m));
+  CHECK(across > 1e4);
+  RequirePsd(r.information);
+}
+
+TEST_CASE("The room and the L-corridor are not degenerate; information is symmetric PSD") {
+  const Pose2 T_a_b{0.2, 0.1, 0.05};
+  for (const testing::World& world : {testing::Room(), testing::LCorridor()}) {
+    const PointCloud2 a = CastCloud(world, Pose2{});
+    const PointCloud2 b = CastCloud(world, T_a_b);
+    const ScanMatchResult r = MatchScans(a, b, Pose2{}, ScanMatchParams{});
+    REQUIRE(r.ok());
+    CHECK_FALSE(r.degenerate);
+    CHECK(r.eigenvalues_per_row.minCoeff() > ScanMatchParams{}.degeneracy_eigen_min);
+    RequirePsd(r.information);
+    // Exact scans leave the residual below the floor: sigma is range_sigma_m.
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(r.information);
+    CHECK(eigen.eigenvalues().minCoeff() > 100.0);
+  }
+}
+
+}  // namespace
+}  // namespace adit
