@@ -3,6 +3,7 @@
 find_package(PNG REQUIRED)
 
 add_library(adit_sim STATIC
+  fault_plan.cc
   floor_plan.cc
   png_image.cc
   random.cc

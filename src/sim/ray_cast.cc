@@ -60,12 +60,15 @@ RayHit2 CastRay2(const World& world, const Point2& origin, double dx, double dy,
   const double t_delta_y = g.cell_m * std::abs(inv_dy);
   double t_next_x = dx != 0 ? (g.x0_m + (ix + (dx > 0)) * g.cell_m - ox) * inv_dx : kInf;
   double t_next_y = dy != 0 ? (g.y0_m + (iy + (dy > 0)) * g.cell_m - oy) * inv_dy : kInf;
-  double best_t = t_max;
+  // The best hit is kept as the fraction best_num / best_den (den > 0) and divided once at
+  // the end: t_num / den < best_num / best_den  <=>  t_num * best_den < best_num * den.
+  double best_num = t_max, best_den = 1.0;
   std::uint32_t best_segment = 0;
   bool found = false;
   const std::uint32_t* begin = g.cell_begin.data();
   const PackedSegment* segs = g.cell_segments.data();
   int c = iy * g.nx + ix;
+  const int step_row = step_y * g.nx;
   for (;;) {
     // Step 3: the cell's segments. With w = a - o: t = (w x e) / (d x e), s = (w x d) / (d x e);
     // compared before dividing so most misses cost no division. A parallel segment has
@@ -78,31 +81,29 @@ RayHit2 CastRay2(const World& world, const Point2& origin, double dx, double dy,
       const double den = denom * sign;
       const double t_num = (wx * s.ey - wy * s.ex) * sign;
       const double s_num = (wx * dy - wy * dx) * sign;
-      if ((den > 0.0) & (t_num >= 0.0) & (s_num >= 0.0) & (s_num <= den) & (t_num <= best_t * den)) {
-        best_t = t_num / den;
+      if ((den > 0.0) & (t_num >= 0.0) & (s_num >= 0.0) & (s_num <= den) & (t_num * best_den <= best_num * den)) {
+        best_num = t_num;
+        best_den = den;
         best_segment = s.index;
         found = true;
       }
     }
     // Step 4: stop once the best hit is no later than this cell's exit.
     const double t_cell_exit = std::min(t_next_x, t_next_y);
-    if (found && best_t <= t_cell_exit) break;
-    if (t_cell_exit > t_exit) break;
-    if (t_next_x < t_next_y) {
-      ix += step_x;
-      if (static_cast<unsigned>(ix) >= static_cast<unsigned>(g.nx)) break;
-      c += step_x;
-      t_next_x += t_delta_x;
-    } else {
-      iy += step_y;
-      if (static_cast<unsigned>(iy) >= static_cast<unsigned>(g.ny)) break;
-      c += step_y * g.nx;
-      t_next_y += t_delta_y;
-    }
+    if ((found && best_num <= t_cell_exit * best_den) || t_cell_exit > t_exit) break;
+    // Next cell, written with selects instead of branches: which boundary comes first is
+    // a coin toss for the branch predictor on a slanted ray.
+    const bool along_x = t_next_x < t_next_y;
+    ix += along_x ? step_x : 0;
+    iy += along_x ? 0 : step_y;
+    c += along_x ? step_x : step_row;
+    t_next_x += along_x ? t_delta_x : 0.0;
+    t_next_y += along_x ? 0.0 : t_delta_y;
+    if ((static_cast<unsigned>(ix) >= static_cast<unsigned>(g.nx)) | (static_cast<unsigned>(iy) >= static_cast<unsigned>(g.ny))) break;
   }
   if (found) {
     result.hit = true;
-    result.t = best_t;
+    result.t = best_num / best_den;
     result.segment = best_segment;
   }
   return result;

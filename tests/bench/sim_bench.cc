@@ -83,7 +83,7 @@ void BM_CastRay2_Bruceton(benchmark::State& state) {
   for (const Ray& r : rays) total += CastRay2(world, r.origin, r.dx, r.dy, 80.0).t;
   state.counters["mean_range_m"] = total / rays.size();
 }
-BENCHMARK(BM_CastRay2_Bruceton)->Arg(50)->Arg(100)->Arg(200)->Arg(400);
+BENCHMARK(BM_CastRay2_Bruceton)->Arg(100)->Arg(200)->Arg(300)->Arg(400);
 
 void BM_CastRay3_Bruceton(benchmark::State& state) {
   const World world = LoadBruceton(1.0);

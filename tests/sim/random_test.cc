@@ -23,7 +23,7 @@ TEST_CASE("SplitMix64 matches the reference sequence", "[random]") {
   CHECK(other.Next() == 0x883EBCE5A3F27C77ULL);
 }
 
-TEST_CASE("Same seed gives the same draws, another seed other draws", "[random]") {
+TEST_CASE("Same seed gives the same draws and another seed other draws", "[random]") {
   Rng a(42), b(42), c(43);
   int differ = 0;
   for (int i = 0; i < 1000; ++i) {
@@ -34,7 +34,7 @@ TEST_CASE("Same seed gives the same draws, another seed other draws", "[random]"
   CHECK(differ == 1000);
 }
 
-TEST_CASE("Uniform01 lies in [0, 1) with mean 1/2 and variance 1/12", "[random]") {
+TEST_CASE("Uniform01 lies in 0..1 with mean 1/2 and variance 1/12", "[random]") {
   Rng rng(7);
   const int n = 200000;
   double sum = 0.0, sum_sq = 0.0;
@@ -52,7 +52,7 @@ TEST_CASE("Uniform01 lies in [0, 1) with mean 1/2 and variance 1/12", "[random]"
   CHECK(std::abs(var - 1.0 / 12.0) < 2e-3);
 }
 
-TEST_CASE("Gaussian has mean 0, variance 1 and the normal tail mass", "[random]") {
+TEST_CASE("Gaussian has mean 0 and variance 1 and the normal tail mass", "[random]") {
   Rng rng(11);
   const int n = 200000;
   double sum = 0.0, sum_sq = 0.0;

@@ -59,7 +59,7 @@ TEST_CASE("Horizontal laser facing a wall: each beam reads d / cos a", "[sensors
   CHECK(checked == 161);
 }
 
-TEST_CASE("Horizontal laser in a corner: r = min(dx / cos a, dy / sin a)", "[sensors]") {
+TEST_CASE("Horizontal laser in a corner: r = min of dx / cos a and dy / sin a", "[sensors]") {
   WorldGeometry g;
   g.source = "corner";
   g.walls = {{{-10, -10}, {3, -10}}, {{3, -10}, {3, 2}}, {{3, 2}, {-10, 2}}, {{-10, 2}, {-10, -10}}};
@@ -133,7 +133,7 @@ TEST_CASE("A tilt sweep of a flat floor: every floor return lies on z = 0", "[se
   CHECK(floor_points == 16 * 119);  // beams -59..59 degrees
 }
 
-TEST_CASE("Mud gives no return; still water mirrors the beam", "[sensors]") {
+TEST_CASE("Mud gives no return and still water mirrors the beam", "[sensors]") {
   WorldBuilder mud("mud");
   mud.AddWater({{1, -4}, {8, -4}, {8, 4}, {1, 4}}, 0.05, Material::kNoReturn);
   mud.AddWater({{-8, -4}, {-1, -4}, {-1, 4}, {-8, 4}}, 0.05, Material::kSpecular);
@@ -150,7 +150,7 @@ TEST_CASE("Mud gives no return; still water mirrors the beam", "[sensors]") {
   CHECK(BeamRange(world, o, Eigen::Vector3d(1, 0, 0), 20) == 20.0);
 }
 
-TEST_CASE("Range noise is unbiased with the configured sigma, and seeded", "[sensors]") {
+TEST_CASE("Range noise is unbiased with the configured sigma and seeded", "[sensors]") {
   const World world = Drift(4.0, 3.0);
   LaserParams params;  // sigma 1 cm
   Rng rng(77);
@@ -174,7 +174,7 @@ TEST_CASE("Range noise is unbiased with the configured sigma, and seeded", "[sen
   CHECK(SimulateScan(world, T, params, 1, a).ranges_m != SimulateScan(world, T, params, 1, c).ranges_m);
 }
 
-TEST_CASE("Odometry: exact without noise, random-walk growth and bias with it", "[sensors]") {
+TEST_CASE("Odometry: exact without noise and random-walk growth and bias with it", "[sensors]") {
   OdometryParams exact;
   exact.distance_sigma_m_per_sqrt_m = 0.0;
   exact.yaw_sigma_rad_per_sqrt_m = 0.0;

@@ -36,7 +36,7 @@ adit::Command Drive(double speed, double curvature) {
   return c;
 }
 
-TEST_CASE("MoveAlongArc is exact on straights, circles and the small-angle branch", "[vehicle]") {
+TEST_CASE("MoveAlongArc is exact on straights and circles and the small-angle branch", "[vehicle]") {
   const Pose2 o{1, 2, 0.5};
   const Pose2 straight = MoveAlongArc(o, 3.0, 0.0);
   CHECK(straight.x_m == Approx(1 + 3 * std::cos(0.5)));
@@ -57,7 +57,7 @@ TEST_CASE("MoveAlongArc is exact on straights, circles and the small-angle branc
   }
 }
 
-TEST_CASE("Commands act after the latency, within the limits", "[vehicle]") {
+TEST_CASE("Commands act after the latency and within the limits", "[vehicle]") {
   WorldBuilder b("drift");
   const World world = Drift(b);
   VehicleModelParams params = NoSlip();  // latency 200 ms, accel 0.3, decel 0.5, |v| <= 0.5
@@ -82,7 +82,7 @@ TEST_CASE("Commands act after the latency, within the limits", "[vehicle]") {
   CHECK(vehicle.curvature_inv_m() == Approx(0.8));
 }
 
-TEST_CASE("Slip: the ground moves less than the wheels turn, reproducibly", "[vehicle]") {
+TEST_CASE("Slip: the ground moves less than the wheels turn and reproducibly", "[vehicle]") {
   WorldBuilder b("drift");
   const World world = Drift(b);
   VehicleModelParams params = NoSlip();
@@ -128,7 +128,7 @@ TEST_CASE("Footprint against walls: exact at the touching distance", "[vehicle]"
   CHECK_FALSE(CheckCollision(world, Pose2{0, 2.0 - diag * std::sin(kPi / 4 + ang) - 1e-6, kPi / 4}, p).hit);
 }
 
-TEST_CASE("Footprint against a beam, rubble, rails, a low roof and a step", "[vehicle]") {
+TEST_CASE("Footprint against a beam and rubble and rails and a low roof and a step", "[vehicle]") {
   WorldBuilder b("obstacles");
   b.AddBeam({5, -2, 0}, {5, 2, 2.2}, 0.1);     // draped across the drift
   b.AddBeam({15, -2, 1.3}, {15, 2, 1.3}, 0.1); // across at 1.3 m: passes over the 1 m body

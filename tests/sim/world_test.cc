@@ -93,7 +93,7 @@ TEST_CASE("CastRay2 agrees with the brute-force oracle", "[ray_cast]") {
   }
 }
 
-TEST_CASE("Builder joins drifts: junction open, dead ends and stopping closed", "[world]") {
+TEST_CASE("Builder joins drifts: junction open and dead ends and stopping closed", "[world]") {
   const World world = Build(Mine());
   // From the main drift up the branch: through the junction to the panel's pillar at y=35.
   const RayHit2 up = CastRay2(world, {20, 0}, 0, 1, 200);
@@ -130,7 +130,7 @@ TEST_CASE("A world with a gap or a start outside is not closed", "[world]") {
   CHECK(World::Build(bad_region).error().message.find("not convex counter-clockwise") != std::string::npos);
 }
 
-TEST_CASE("CastRay3 hits floor, ceiling and a step's face exactly", "[ray_cast]") {
+TEST_CASE("CastRay3 hits floor and ceiling and a step's face exactly", "[ray_cast]") {
   WorldBuilder b("slope");
   b.AddDrift({"d", {{0, 0}, {40, 0}}, {0.0, 4.0}, 4.0, 2.0});  // floor rises 0.1 m per m
   b.AddStep({{20, -2}, {30, -2}, {30, 2}, {20, 2}}, 3.0);
