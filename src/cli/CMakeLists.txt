@@ -5,11 +5,12 @@ add_executable(adit
   import_command.cc
   log_commands.cc
   main.cc
+  optimize_command.cc
   params_command.cc
   params_file.cc
   replay_command.cc
 )
-target_link_libraries(adit PRIVATE adit_core adit_import adit_io CLI11::CLI11)
+target_link_libraries(adit PRIVATE adit_core adit_import adit_io adit_slam CLI11::CLI11)
 if(ADIT_ROSBAG)
   target_link_libraries(adit PRIVATE adit_rosbag)
   target_compile_definitions(adit PRIVATE ADIT_HAVE_ROSBAG)

@@ -3,6 +3,7 @@
 // or incomplete (a finding), 2 usage or I/O problems.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 namespace adit::cli {
@@ -28,5 +29,14 @@ struct ReplayArgs {
 int RunReplay(const ReplayArgs& args);
 
 int RunParamsPrint(const std::string& params_path);
+
+struct OptimizeArgs {
+  std::string graph;              // g2o or TORO text
+  std::string out;                // empty: do not write the optimised graph
+  std::string init = "auto";      // auto (file poses if any, else chordal), file, chordal
+  std::int64_t iterations_max = 100;
+  bool sesync_check = false;      // also minimise SE-Sync's objective from the optimum
+};
+int RunOptimize(const OptimizeArgs& args);
 
 }  // namespace adit::cli

@@ -39,6 +39,14 @@ int main(int argc, char** argv) {
   CLI::App* print = params->add_subcommand("print", "print the resolved parameter tree with units and reasons");
   print->add_option("--params", params_path, "YAML file overriding the defaults");
 
+  OptimizeArgs optimize_args;
+  CLI::App* optimize = app.add_subcommand("optimize", "optimise a 2-D pose graph (g2o or TORO); prints chi2, iterations and times as JSON");
+  optimize->add_option("GRAPH", optimize_args.graph, "the pose graph")->required();
+  optimize->add_option("--out", optimize_args.out, "write the optimised graph here (g2o)");
+  optimize->add_option("--init", optimize_args.init, "initial guess: auto (the file's poses, chordal if it has none), file, chordal")->capture_default_str();
+  optimize->add_option("--iterations-max", optimize_args.iterations_max, "bound on Levenberg-Marquardt iterations")->capture_default_str();
+  optimize->add_flag("--sesync-check", optimize_args.sesync_check, "also refine SE-Sync's objective from the optimum and print it (sesync_objective_refined)");
+
   CLI11_PARSE(app, argc, argv);
 
   if (*import) return RunImport(import_args);
@@ -46,5 +54,6 @@ int main(int argc, char** argv) {
   if (*cat) return RunLogCat(log_path);
   if (*replay) return RunReplay(replay_args);
   if (*print) return RunParamsPrint(params_path);
+  if (*optimize) return RunOptimize(optimize_args);
   return 2;
 }

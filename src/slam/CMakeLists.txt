@@ -1,0 +1,15 @@
+# 2-D pose graphs: model, g2o/TORO text, sparse Cholesky (CHOLMOD), Levenberg-Marquardt,
+# chordal initialisation. sparse_cholesky.cc is the only file that includes cholmod.h.
+find_library(CHOLMOD_LIB cholmod REQUIRED)
+find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATHS /usr/include/suitesparse REQUIRED)
+
+add_library(adit_slam STATIC
+  chordal_init.cc
+  pose_graph.cc
+  pose_graph_io.cc
+  pose_graph_optimizer.cc
+  sparse_cholesky.cc
+)
+target_link_libraries(adit_slam PUBLIC adit_base adit_io Eigen3::Eigen PRIVATE ${CHOLMOD_LIB})
+# Private: no other file may see cholmod.h.
+target_include_directories(adit_slam PRIVATE ${CHOLMOD_INCLUDE_DIR})

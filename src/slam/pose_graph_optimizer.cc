@@ -1,0 +1,260 @@
+#include "slam/pose_graph_optimizer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "base/pose2.h"
+#include "slam/block_sparse_matrix.h"
+#include "slam/sparse_cholesky.h"
+
+namespace adit::slam {
+namespace {
+
+using Matrix3Blocks = BlockSparseMatrix<3>;
+constexpr std::int64_t kFixed = -1;
+
+// Where one edge's terms go: the free-block index of a and b (kFixed for vertex 0), and
+// the slot of the off-diagonal block when both are free.
+struct EdgePlacement {
+  std::int64_t block_a = kFixed;
+  std::int64_t block_b = kFixed;
+  Matrix3Blocks::Slot slot;
+};
+
+// Step 1: vertex v is free block v - 1; vertex 0 is the anchor.
+std::int64_t FreeBlock(std::int64_t vertex) { return vertex == 0 ? kFixed : vertex - 1; }
+
+std::vector<EdgePlacement> PlaceEdges(const PoseGraph& graph, Matrix3Blocks* hessian) {
+  std::vector<EdgePlacement> placements;
+  placements.reserve(graph.edges.size());
+  for (const GraphEdge& edge : graph.edges) {
+    EdgePlacement placement;
+    placement.block_a = FreeBlock(edge.from);
+    placement.block_b = FreeBlock(edge.to);
+    if (placement.block_a != kFixed && placement.block_b != kFixed && placement.block_a != placement.block_b) {
+      placement.slot = hessian->OffDiagonalSlot(std::min(placement.block_a, placement.block_b),
+                                                std::max(placement.block_a, placement.block_b));
+    }
+    placements.push_back(placement);
+  }
+  return placements;
+}
+
+// Step 2: fills H (upper blocks) and g = J^T Omega e at the poses of `graph`.
+void Linearise(const PoseGraph& graph, const std::vector<EdgePlacement>& placements, Matrix3Blocks* hessian,
+               Eigen::VectorXd* gradient) {
+  hessian->SetZero();
+  gradient->setZero();
+  for (std::size_t k = 0; k < graph.edges.size(); ++k) {
+    const GraphEdge& edge = graph.edges[k];
+    const EdgePlacement& placement = placements[k];
+    EdgeJacobians J;
+    const Vector3 residual = EdgeResidual(graph.vertices[edge.from].T_world_vertex,
+                                          graph.vertices[edge.to].T_world_vertex, edge, &J);
+    const Matrix3 Jt_omega_a = J.J_residual_pose_a.transpose() * edge.information;
+    const Matrix3 Jt_omega_b = J.J_residual_pose_b.transpose() * edge.information;
+    if (placement.block_a != kFixed) {
+      const Matrix3 H_aa = Jt_omega_a * J.J_residual_pose_a;
+      hessian->AddDiagonal(placement.block_a, H_aa);
+      gradient->segment<3>(3 * placement.block_a) += Jt_omega_a * residual;
+    }
+    if (placement.block_b != kFixed) {
+      const Matrix3 H_bb = Jt_omega_b * J.J_residual_pose_b;
+      hessian->AddDiagonal(placement.block_b, H_bb);
+      gradient->segment<3>(3 * placement.block_b) += Jt_omega_b * residual;
+    }
+    if (placement.block_a != kFixed && placement.block_b != kFixed) {
+      const Matrix3 H_ab = Jt_omega_a * J.J_residual_pose_b;
+      if (placement.block_a < placement.block_b) {
+        hessian->AddOffDiagonal(placement.slot, H_ab);
+      } else {
+        const Matrix3 H_ba = H_ab.transpose();
+        hessian->AddOffDiagonal(placement.slot, H_ba);
+      }
+    }
+  }
+}
+
+// x + h on the free vertices, yaw wrapped (g2o's VertexSE2::oplusImpl).
+PoseGraph Update(const PoseGraph& graph, const Eigen::VectorXd& step) {
+  PoseGraph updated = graph;
+  for (std::size_t v = 1; v < updated.vertices.size(); ++v) {
+    GraphPose& pose = updated.vertices[v].T_world_vertex;
+    const std::int64_t offset = 3 * (static_cast<std::int64_t>(v) - 1);
+    pose.x_m += step[offset];
+    pose.y_m += step[offset + 1];
+    pose.yaw_rad = WrapAngle(pose.yaw_rad + step[offset + 2]);
+  }
+  return updated;
+}
+
+double StateNorm(const PoseGraph& graph) {
+  double sum = 0.0;
+  for (const GraphVertex& vertex : graph.vertices) {
+    const GraphPose& p = vertex.T_world_vertex;
+    sum += p.x_m * p.x_m + p.y_m * p.y_m + p.yaw_rad * p.yaw_rad;
+  }
+  return std::sqrt(sum);
+}
+
+}  // namespace
+
+bool OptimizerParams::IsValid(std::string* why) const {
+  const auto fail = [why](const char* text) {
+    if (why != nullptr) *why = text;
+    return false;
+  };
+  if (iterations_max < 0) return fail("iterations_max must be >= 0");
+  if (!(chi2_relative_decrease_min >= 0.0)) return fail("chi2_relative_decrease_min must be >= 0");
+  if (!(step_relative_min >= 0.0)) return fail("step_relative_min must be >= 0");
+  if (!(lambda_initial > 0.0) || !std::isfinite(lambda_initial)) return fail("lambda_initial must be finite and > 0");
+  if (!(lambda_max >= lambda_initial) || !std::isfinite(lambda_max)) return fail("lambda_max must be finite and >= lambda_initial");
+  return true;
+}
+
+const char* TerminationName(Termination termination) {
+  switch (termination) {
+    case Termination::kChi2Converged: return "chi2_converged";
+    case Termination::kStepConverged: return "step_converged";
+    case Termination::kIterationsMax: return "iterations_max";
+    case Termination::kLambdaMax: return "lambda_max";
+  }
+  return "unknown";
+}
+
+Status CheckConnected(const PoseGraph& graph) {
+  const std::size_t n = graph.vertices.size();
+  if (n == 0) return std::nullopt;
+  std::vector<std::vector<std::int64_t>> neighbours(n);
+  for (const GraphEdge& edge : graph.edges) {
+    neighbours[edge.from].push_back(edge.to);
+    neighbours[edge.to].push_back(edge.from);
+  }
+  std::vector<bool> reached(n, false);
+  std::vector<std::int64_t> stack = {0};
+  reached[0] = true;
+  while (!stack.empty()) {  // bounded: each vertex is pushed at most once
+    const std::int64_t v = stack.back();
+    stack.pop_back();
+    for (const std::int64_t w : neighbours[v]) {
+      if (!reached[w]) {
+        reached[w] = true;
+        stack.push_back(w);
+      }
+    }
+  }
+  for (std::size_t v = 0; v < n; ++v) {
+    if (!reached[v]) {
+      return Error{"vertex " + std::to_string(graph.vertices[v].id) + " is not connected to vertex " +
+                   std::to_string(graph.vertices[0].id) + " (the anchor)"};
+    }
+  }
+  return std::nullopt;
+}
+
+Outcome<OptimizeResult> OptimizePoseGraph(const PoseGraph& graph, const OptimizerParams& params) {
+  std::string why;
+  if (!params.IsValid(&why)) return Error{"optimizer params: " + why};
+  if (graph.vertices.size() < 2) return Error{"pose graph has fewer than two vertices"};
+  if (Status status = CheckConnected(graph)) return *status;
+
+  // Step 1 and the symbolic analysis, once.
+  std::vector<std::pair<std::int64_t, std::int64_t>> pairs;
+  for (const GraphEdge& edge : graph.edges) {
+    if (edge.from != 0 && edge.to != 0) pairs.emplace_back(FreeBlock(edge.from), FreeBlock(edge.to));
+  }
+  Matrix3Blocks hessian(static_cast<std::int64_t>(graph.vertices.size()) - 1, pairs);
+  const std::vector<EdgePlacement> placements = PlaceEdges(graph, &hessian);
+  SparseCholesky cholesky;
+  if (Status status = cholesky.Analyze(hessian.pattern())) return *status;
+
+  OptimizeResult result;
+  result.linear_solver = SparseCholesky::Mode();
+  result.graph = graph;
+  result.graph.has_initial_poses = true;
+  double chi2 = Chi2(result.graph);
+  result.chi2_initial = chi2;
+  const std::int64_t dimension = hessian.pattern().dimension;
+  Eigen::VectorXd gradient(dimension);
+  Eigen::VectorXd step(dimension);
+  Eigen::VectorXd damping(dimension);
+  Linearise(result.graph, placements, &hessian, &gradient);  // Step 2
+  double lambda = params.lambda_initial;
+  double nu = 2.0;
+  result.termination = Termination::kIterationsMax;
+  std::vector<double> damped_values;
+  for (std::int64_t iteration = 0; iteration < params.iterations_max; ++iteration) {
+    // Step 3.
+    damped_values = hessian.values();
+    for (std::int64_t k = 0; k < dimension; ++k) {
+      const std::int64_t index = hessian.DiagonalIndex(k);
+      damping[k] = std::clamp(hessian.values()[index], 1e-6, 1e32);
+      damped_values[index] += lambda * damping[k];
+    }
+    ++result.iterations;
+    bool accepted = false;
+    if (!cholesky.Factorize(damped_values)) {
+      const Eigen::VectorXd minus_gradient = -gradient;
+      if (Status status = cholesky.Solve(minus_gradient, &step)) return *status;
+      if (step.norm() <= params.step_relative_min * (StateNorm(result.graph) + params.step_relative_min)) {
+        result.termination = Termination::kStepConverged;
+        result.history.push_back({chi2, lambda, false});
+        break;
+      }
+      PoseGraph candidate = Update(result.graph, step);
+      const double chi2_candidate = Chi2(candidate);
+      // Step 4.
+      const double predicted = -gradient.dot(step) + lambda * step.dot(damping.cwiseProduct(step));
+      const double rho = predicted > 0.0 ? (chi2 - chi2_candidate) / predicted : -1.0;
+      if (rho > 0.0 && std::isfinite(chi2_candidate)) {  // Step 5: accept.
+        accepted = true;
+        const double decrease = chi2 - chi2_candidate;
+        result.graph = std::move(candidate);
+        chi2 = chi2_candidate;
+        ++result.steps_accepted;
+        result.history.push_back({chi2, lambda, true});
+        lambda *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
+        nu = 2.0;
+        if (decrease <= params.chi2_relative_decrease_min * chi2) {  // Step 6.
+          result.termination = Termination::kChi2Converged;
+          break;
+        }
+        Linearise(result.graph, placements, &hessian, &gradient);
+      }
+    }
+    if (!accepted) {  // Step 5: reject (also when the damped system was not positive definite).
+      result.history.push_back({chi2, lambda, false});
+      lambda *= nu;
+      nu *= 2.0;
+      if (lambda > params.lambda_max) {
+        result.termination = Termination::kLambdaMax;
+        break;
+      }
+    }
+  }
+  result.chi2_final = chi2;
+  return result;
+}
+
+Outcome<NormalEquations> SolveNormalEquations(const PoseGraph& graph) {
+  if (graph.vertices.size() < 2) return Error{"pose graph has fewer than two vertices"};
+  std::vector<std::pair<std::int64_t, std::int64_t>> pairs;
+  for (const GraphEdge& edge : graph.edges) {
+    if (edge.from != 0 && edge.to != 0) pairs.emplace_back(FreeBlock(edge.from), FreeBlock(edge.to));
+  }
+  Matrix3Blocks hessian(static_cast<std::int64_t>(graph.vertices.size()) - 1, pairs);
+  const std::vector<EdgePlacement> placements = PlaceEdges(graph, &hessian);
+  NormalEquations equations;
+  equations.gradient.resize(hessian.pattern().dimension);
+  Linearise(graph, placements, &hessian, &equations.gradient);
+  equations.hessian_dense = hessian.ToDense();
+  SparseCholesky cholesky;
+  if (Status status = cholesky.Analyze(hessian.pattern())) return *status;
+  if (Status status = cholesky.Factorize(hessian.values())) return *status;
+  const Eigen::VectorXd minus_gradient = -equations.gradient;
+  if (Status status = cholesky.Solve(minus_gradient, &equations.step_sparse)) return *status;
+  return equations;
+}
+
+}  // namespace adit::slam

@@ -1,0 +1,56 @@
+// Sparse symmetric positive-definite solves through CHOLMOD (SuiteSparse), the only user of
+// cholmod.h in adit (STYLE.md rule 4; after Ceres's internal/ceres/suitesparse.h).
+//
+// Use: Analyze(pattern) once -- the fill-reducing ordering (AMD) and the symbolic
+// factorisation -- then, per iteration, Factorize(values) with new numbers on the same
+// pattern, and Solve(rhs).
+//
+// Determinism (docs/determinism.md): CHOLMOD runs in its simplicial LDL^T mode, which never
+// calls BLAS, so there are no BLAS threads and no summation order that depends on timing;
+// the ordering is AMD only (no METIS, no "try several and keep the best" heuristic), so the
+// pattern alone decides it. Outputs record this as Mode().
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "base/error.h"
+
+namespace adit::slam {
+
+// The upper triangle (row <= column) of a symmetric matrix in compressed-column form, rows
+// sorted within each column.
+struct SparsePattern {
+  std::int64_t dimension = 0;
+  std::vector<std::int64_t> column_starts;  // dimension + 1 entries
+  std::vector<std::int64_t> row_indices;    // column_starts.back() entries
+};
+
+class SparseCholesky {
+ public:
+  SparseCholesky();
+  ~SparseCholesky();
+  SparseCholesky(const SparseCholesky&) = delete;
+  SparseCholesky& operator=(const SparseCholesky&) = delete;
+
+  // Symbolic analysis: ordering and the structure of the factor. Once per pattern.
+  Status Analyze(const SparsePattern& pattern);
+  // Numeric factorisation of the matrix with these values, in the pattern's order.
+  // An error (not a crash) when the matrix is not positive definite.
+  Status Factorize(const std::vector<double>& values);
+  // Solves A x = rhs with the last factorisation.
+  Status Solve(const Eigen::VectorXd& rhs, Eigen::VectorXd* solution);
+
+  // "cholmod simplicial, AMD ordering": what the outputs record.
+  static const char* Mode();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace adit::slam
