@@ -1,7 +1,8 @@
-// Imports a ROS 1 bag (format 2.0, any chunk compression) into frames: one
+// Imports a ROS 1 bag (format 2.0; none, bz2 or lz4 chunks; not encrypted) into frames: one
 // sensor_msgs/LaserScan topic becomes the front laser, one nav_msgs/Odometry topic the
-// odometry. This header is ROS-free; only src/rosbag/ sees ROS (docs/import.md says how
-// each field maps and why librosbag-storage was chosen over a hand-written reader).
+// odometry. This header is ROS-free; only src/rosbag/ sees ROS. docs/import.md says how
+// each field maps, and why the bag is parsed here (bag_format.h, ros_messages.h) rather
+// than by librosbag_storage.
 #pragma once
 
 #include <cstdint>
@@ -30,7 +31,8 @@ struct BagImportOptions {
 // match); a zero (unset) stamp takes the bag's receive time and counts as a repair. Ranges
 // follow REP-117: +inf -> range_max, -inf, NaN, negative or below range_min -> 0 (no valid
 // return). The laser's mount comes from /tf_static when it links the scan's frame to the
-// odometry's child frame. Every error, including anything rosbag throws, is "PATH: why".
+// odometry's child frame. Every error is "PATH: why"; a damaged file is an error, never a
+// crash (tests/rosbag/bag_reader_test.cc flips bytes all over a real bag).
 Outcome<ImportedLog> ReadRosBag(const std::string& path, const BagImportOptions& options);
 
 }  // namespace adit
