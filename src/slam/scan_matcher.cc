@@ -70,6 +70,7 @@ struct NormalSystem {
   int rows = 0;
   int matches = 0;
   int inliers = 0;  // scan points within inlier_distance_m
+  std::vector<int> matched;  // reference index per scan point, -1 if unmatched
 };
 
 NormalSystem BuildSystem(const ReferenceModel& model, const PointCloud2& scan, const Pose2& T,
@@ -80,13 +81,16 @@ NormalSystem BuildSystem(const ReferenceModel& model, const PointCloud2& scan, c
   const Eigen::Matrix2d R = (Eigen::Matrix2d() << c, -s, s, c).finished();
   const Eigen::Vector2d t(T.x_m, T.y_m);
   const double query_m = std::max(gate_m, params.inlier_distance_m);
-  for (const Eigen::Vector2d& p : scan.points_m) {
+  system.matched.assign(scan.points_m.size(), -1);
+  for (std::size_t i = 0; i < scan.points_m.size(); ++i) {
+    const Eigen::Vector2d& p = scan.points_m[i];
     const Eigen::Vector2d q = R * p + t;
     const PointNeighbor nn = model.tree.Nearest(q, query_m * query_m);
     if (nn.index < 0) continue;
     if (nn.distance2_m2 <= params.inlier_distance_m * params.inlier_distance_m) ++system.inliers;
     if (nn.distance2_m2 > gate_m * gate_m || model.isolated[nn.index] != 0) continue;
     ++system.matches;
+    system.matched[i] = nn.index;
     const Eigen::Vector2d e = q - model.cloud.points_m[nn.index];
     const Eigen::Vector2d perp(-p.y(), p.x());  // d(R p)/d(yaw), in the scan frame
     const Eigen::Vector2d& n = model.normals[nn.index];
@@ -163,6 +167,7 @@ IcpRun RunIcp(const ReferenceModel& model, const PointCloud2& scan, const Pose2&
   IcpRun run;
   run.T_ref_scan = start;
   double gate_m = params.correspondence_m_max;
+  std::vector<int> matched_1, matched_2;  // correspondences one and two iterations back
   for (int it = 0; it < params.iterations_max; ++it) {
     run.iterations = it + 1;
     run.system = BuildSystem(model, scan, run.T_ref_scan, gate_m, params);
@@ -184,10 +189,16 @@ IcpRun RunIcp(const ReferenceModel& model, const PointCloud2& scan, const Pose2&
                                           params.correspondence_m_min, gate_m);
     const bool gate_settled = next_gate_m == gate_m;
     gate_m = next_gate_m;
-    if (step_scaled.norm() < params.convergence_m && gate_settled) {
+    // A repeat of the correspondences of two iterations back is a limit cycle: closest
+    // points flip between two neighbours and the steps alternate forever. The pose after
+    // this step is the minimiser for these correspondences, so the run has converged.
+    const bool cycle = gate_settled && run.system.matched == matched_2;
+    if ((step_scaled.norm() < params.convergence_m && gate_settled) || cycle) {
       run.converged = true;
       return run;
     }
+    matched_2 = std::move(matched_1);
+    matched_1 = run.system.matched;
   }
   run.failure = "ICP did not converge in " + std::to_string(params.iterations_max) + " iterations";
   return run;

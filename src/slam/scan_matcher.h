@@ -57,7 +57,7 @@ struct ScanMatchParams {
   double degenerate_sigma_m = 10.0;      // sigma put on a degenerate direction (scaled)
   bool correlative_always = false;       // search before ICP on every match (no odometry)
   bool correlative_on_poor_fit = true;   // search when ICP from the guess fits poorly
-  double poor_fit_inlier_fraction = 0.7; // below this fraction of inliers a fit is poor
+  double poor_fit_inlier_fraction = 0.5; // a clear miss: the Intel log's p10 is 0.67
   CorrelativeSearchParams correlative;
 
   template <class V>
