@@ -4,4 +4,5 @@
 adit_add_test(scan_matcher_test
   ${CMAKE_CURRENT_LIST_DIR}/scan_matcher_test.cc
   ${CMAKE_CURRENT_LIST_DIR}/scan_matcher_failure_test.cc
-  LIBS adit_scan_matching)
+  ${CMAKE_CURRENT_LIST_DIR}/scan_matcher_log_test.cc
+  LIBS adit_scan_matching ZLIB::ZLIB)
