@@ -3,10 +3,14 @@
 // (../shared/data/carmen/radish_corrected/intel-corrected.log.gz, 180 beams over 180
 // degrees); each is matched to the previous one with the odometry difference as the guess.
 // Every scan's time is recorded and p50/p99/max are computed over all scans of all
-// iterations (Google Benchmark's own mean would hide the tail). Accuracy counters compare
-// with the log's corrected poses.
+// iterations (Google Benchmark's own mean would hide the tail). Times are the thread's CPU
+// time (CLOCK_THREAD_CPUTIME_ID), so other work on a shared machine does not inflate the
+// tail; wall-clock percentiles are reported too (wall_p50_ms, wall_p99_ms). Accuracy
+// counters compare with the log's corrected poses (which, in this log, the odometry fields
+// repeat: err_* is how far matching moves from them).
 //   ninja -C build-match scan_matcher_bench && build-match/scan_matcher_bench
 #include <benchmark/benchmark.h>
+#include <time.h>
 #include <zlib.h>
 
 #include <algorithm>
@@ -72,6 +76,12 @@ std::vector<LoggedScan> ReadLog() {
   return scans;
 }
 
+double ThreadCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
+
 double Percentile(std::vector<double> values, double q) {
   std::sort(values.begin(), values.end());
   const std::size_t i = static_cast<std::size_t>(std::ceil(q * values.size())) - 1;
@@ -82,16 +92,21 @@ void BM_MatchConsecutiveIntelScans(benchmark::State& state) {
   static const std::vector<LoggedScan> scans = ReadLog();
   const adit::ScanMatchParams params;
   std::vector<double> times_ms;
+  std::vector<double> wall_ms;
   std::vector<double> errors_m;
   int failures = 0, degenerate = 0, searched = 0, pairs = 0;
   for (auto _ : state) {
     for (std::size_t i = 1; i < scans.size(); ++i) {
       const Pose2 guess = adit::Between(scans[i - 1].T_odom_base, scans[i].T_odom_base);
       const auto start = std::chrono::steady_clock::now();
-      const adit::ScanMatchResult r = adit::MatchScans(scans[i - 1].cloud, scans[i].cloud, guess, params);
+      const double cpu_start_ms = ThreadCpuMs();
+      const adit::ScanMatchResult r =
+          adit::MatchScans(scans[i - 1].cloud, scans[i].cloud, guess, params);
+      const double cpu_stop_ms = ThreadCpuMs();
       const auto stop = std::chrono::steady_clock::now();
       benchmark::DoNotOptimize(r.T_ref_scan.x_m);
-      times_ms.push_back(std::chrono::duration<double, std::milli>(stop - start).count());
+      times_ms.push_back(cpu_stop_ms - cpu_start_ms);
+      wall_ms.push_back(std::chrono::duration<double, std::milli>(stop - start).count());
       const Pose2 truth = adit::Between(scans[i - 1].T_world_laser, scans[i].T_world_laser);
       const Pose2 e = adit::Between(truth, r.T_ref_scan);
       errors_m.push_back(std::hypot(e.x_m, e.y_m));
@@ -105,6 +120,8 @@ void BM_MatchConsecutiveIntelScans(benchmark::State& state) {
   state.counters["p50_ms"] = Percentile(times_ms, 0.50);
   state.counters["p99_ms"] = Percentile(times_ms, 0.99);
   state.counters["max_ms"] = Percentile(times_ms, 1.0);
+  state.counters["wall_p50_ms"] = Percentile(wall_ms, 0.50);
+  state.counters["wall_p99_ms"] = Percentile(wall_ms, 0.99);
   state.counters["err_p50_m"] = Percentile(errors_m, 0.50);
   state.counters["err_p95_m"] = Percentile(errors_m, 0.95);
   state.counters["failed_frac"] = static_cast<double>(failures) / pairs;
