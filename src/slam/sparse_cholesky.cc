@@ -19,7 +19,7 @@ struct SparseCholesky::Impl {
   Impl() {
     cholmod_l_start(&common);
     common.supernodal = CHOLMOD_SIMPLICIAL;  // no BLAS, hence no BLAS threads
-    common.final_ll = false;                 // keep LDL^T
+    common.final_ll = true;                  // LL^T: a non-positive pivot is reported
     common.nmethods = 1;                     // one pinned ordering ...
     common.method[0].ordering = CHOLMOD_AMD; // ... AMD
     common.postorder = true;

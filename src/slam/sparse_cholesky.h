@@ -5,8 +5,9 @@
 // factorisation -- then, per iteration, Factorize(values) with new numbers on the same
 // pattern, and Solve(rhs).
 //
-// Determinism (docs/determinism.md): CHOLMOD runs in its simplicial LDL^T mode, which never
-// calls BLAS, so there are no BLAS threads and no summation order that depends on timing;
+// Determinism (docs/determinism.md): CHOLMOD runs in its simplicial (not supernodal) mode,
+// which never calls BLAS, so there are no BLAS threads and no summation order that depends on timing;
+// the factor is LL^T (a simplicial LDL^T would factor an indefinite matrix without a word);
 // the ordering is AMD only (no METIS, no "try several and keep the best" heuristic), so the
 // pattern alone decides it. Outputs record this as Mode().
 #pragma once

@@ -1,0 +1,9 @@
+# Pose graph tests (src/slam pose graph files). The scan matcher's tests have their own
+# list, tests/slam/scan_matching_tests.cmake.
+adit_add_test(pose_graph_test
+  chordal_init_test.cc
+  pose_graph_io_test.cc
+  pose_graph_optimizer_test.cc
+  pose_graph_test.cc
+  sparse_cholesky_test.cc
+  LIBS adit_slam)
