@@ -25,13 +25,13 @@ Outcome<Raster> CheckPixels(const Image& grey, const std::string& source) {
   for (int row = 0; row < grey.height; ++row) {
     for (int col = 0; col < grey.width; ++col) {
       const int v = grey.At(col, row);
-      const std::string where = source + ": pixel (" + std::to_string(col) + ", " + std::to_string(row) + "): ";
+      auto where = [&] { return source + ": pixel (" + std::to_string(col) + ", " + std::to_string(row) + "): "; };
       if (v != 0 && v != 255) {
-        return Error{where + "value " + std::to_string(v) + " is neither 0 (rock) nor 255 (free)"};
+        return Error{where() + "value " + std::to_string(v) + " is neither 0 (rock) nor 255 (free)"};
       }
       if (v == 0) continue;
       if (col == 0 || row == 0 || col + 1 == grey.width || row + 1 == grey.height) {
-        return Error{where + "free pixel on the image border: the world is not closed"};
+        return Error{where() + "free pixel on the image border: the world is not closed"};
       }
       raster.free[static_cast<std::size_t>(grey.height - 1 - row) * grey.width + col] = 1;
     }
@@ -200,7 +200,7 @@ Outcome<WorldGeometry> FloorPlanGeometry(const Image& grey, const FloorPlanParam
   for (const Loop& loop : TraceLoops(r)) {
     const std::vector<Corner> kept = params.simplify_px > 0 ? SimplifyLoop(loop, params.simplify_px) : loop.corners;
     for (std::size_t k = 0; k < kept.size(); ++k) {
-      g.walls.push_back(WallSegment{to_world(kept[k]), to_world(kept[(k + 1) % kept.size()]), Material::kRock});
+      g.walls.push_back(WallSegment{to_world(kept[k]), to_world(kept[(k + 1) % kept.size()]), Material::kRock, false});
     }
   }
   const double x1 = params.origin_x_m + r.w * res, y1 = params.origin_y_m + r.h * res;

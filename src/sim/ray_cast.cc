@@ -62,35 +62,32 @@ RayHit2 CastRay2(const World& world, const Point2& origin, double dx, double dy,
   double t_next_y = dy != 0 ? (g.y0_m + (iy + (dy > 0)) * g.cell_m - oy) * inv_dy : kInf;
   // The best hit is kept as the fraction best_num / best_den (den > 0) and divided once at
   // the end: t_num / den < best_num / best_den  <=>  t_num * best_den < best_num * den.
-  double best_num = t_max, best_den = 1.0;
-  std::uint32_t best_segment = 0;
-  bool found = false;
+  // It starts as t_max / 1, so "no hit before t_max" needs no flag of its own.
+  constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+  double best_num = std::min(t_max, t_exit), best_den = 1.0;
+  std::uint32_t best_segment = kNone;
   const std::uint32_t* begin = g.cell_begin.data();
   const PackedSegment* segs = g.cell_segments.data();
   int c = iy * g.nx + ix;
   const int step_row = step_y * g.nx;
   for (;;) {
     // Step 3: the cell's segments. With w = a - o: t = (w x e) / (d x e), s = (w x d) / (d x e);
-    // compared before dividing so most misses cost no division. A parallel segment has
-    // d x e = 0 and fails the 0 < den test.
-    for (std::uint32_t k = begin[c], end = begin[c + 1]; k < end; ++k) {
-      const PackedSegment& s = segs[k];
-      const double denom = dx * s.ey - dy * s.ex;
-      const double wx = s.ax - ox, wy = s.ay - oy;
-      const double sign = denom < 0 ? -1.0 : 1.0;
-      const double den = denom * sign;
-      const double t_num = (wx * s.ey - wy * s.ex) * sign;
-      const double s_num = (wx * dy - wy * dx) * sign;
+    // tested as fractions without dividing. d x e > 0 means the ray crosses from the
+    // wall's free (left) side; the back side and parallel walls fail that test.
+    for (const PackedSegment *s = segs + begin[c], *end = segs + begin[c + 1]; s != end; ++s) {
+      const double den = dx * s->ey - dy * s->ex;
+      const double wx = s->ax - ox, wy = s->ay - oy;
+      const double t_num = wx * s->ey - wy * s->ex;
+      const double s_num = wx * dy - wy * dx;
       if ((den > 0.0) & (t_num >= 0.0) & (s_num >= 0.0) & (s_num <= den) & (t_num * best_den <= best_num * den)) {
         best_num = t_num;
         best_den = den;
-        best_segment = s.index;
-        found = true;
+        best_segment = s->index;
       }
     }
-    // Step 4: stop once the best hit is no later than this cell's exit.
+    // Step 4: stop once the best hit (or t_max) is no later than this cell's exit.
     const double t_cell_exit = std::min(t_next_x, t_next_y);
-    if ((found && best_num <= t_cell_exit * best_den) || t_cell_exit > t_exit) break;
+    if (best_num <= t_cell_exit * best_den) break;
     // Next cell, written with selects instead of branches: which boundary comes first is
     // a coin toss for the branch predictor on a slanted ray.
     const bool along_x = t_next_x < t_next_y;
@@ -101,6 +98,7 @@ RayHit2 CastRay2(const World& world, const Point2& origin, double dx, double dy,
     t_next_y += along_x ? 0.0 : t_delta_y;
     if ((static_cast<unsigned>(ix) >= static_cast<unsigned>(g.nx)) | (static_cast<unsigned>(iy) >= static_cast<unsigned>(g.ny))) break;
   }
+  const bool found = best_segment != kNone;
   if (found) {
     result.hit = true;
     result.t = best_num / best_den;

@@ -122,14 +122,18 @@ Outcome<SegmentGrid> BuildGrid(const std::vector<WallSegment>& walls, const Worl
   g.ny = static_cast<int>(ny);
   const std::size_t cells = static_cast<std::size_t>(g.nx) * static_cast<std::size_t>(g.ny);
   std::vector<std::uint32_t> counts(cells + 1, 0);
-  for (const WallSegment& s : walls) ForEachCell(g, s, [&](int c) { ++counts[c + 1]; });
+  for (const WallSegment& s : walls) ForEachCell(g, s, [&](int c) { counts[c + 1] += s.two_sided ? 2 : 1; });
   for (std::size_t c = 0; c < cells; ++c) counts[c + 1] += counts[c];
   g.cell_segments.resize(counts[cells]);
   std::vector<std::uint32_t> fill(counts.begin(), counts.end() - 1);
   for (std::uint32_t i = 0; i < walls.size(); ++i) {
     const WallSegment& s = walls[i];
     const PackedSegment packed{s.a.x_m, s.a.y_m, s.b.x_m - s.a.x_m, s.b.y_m - s.a.y_m, i};
-    ForEachCell(g, s, [&](int c) { g.cell_segments[fill[c]++] = packed; });
+    const PackedSegment reversed{s.b.x_m, s.b.y_m, s.a.x_m - s.b.x_m, s.a.y_m - s.b.y_m, i};
+    ForEachCell(g, s, [&](int c) {
+      g.cell_segments[fill[c]++] = packed;
+      if (s.two_sided) g.cell_segments[fill[c]++] = reversed;
+    });
   }
   g.cell_begin = std::move(counts);
   return g;

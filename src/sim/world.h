@@ -41,10 +41,17 @@ enum class Material : std::uint8_t {
 
 const char* MaterialName(Material material);
 
+// Walls are one-sided: the free space lies to the left of a -> b (walls run
+// counter-clockwise around the free space, clockwise around a pillar), and a ray meets a
+// wall only when it crosses from the left -- which is always the case for the first wall
+// met by a ray that starts in free space, so culling the other side loses nothing and
+// halves the tests. A wall with free space on both sides (a stopping seen from either
+// side, a thin partition) is two_sided.
 struct WallSegment {
   Point2 a;
   Point2 b;
   Material material = Material::kRock;
+  bool two_sided = false;
 };
 
 // z = z0_m + gx * x + gy * y, in the world frame.
@@ -109,7 +116,7 @@ struct WorldGeometry {
 };
 
 struct WorldParams {
-  double grid_cell_m = 2.0;           // DDA cell; ~ half a drift width: few cells per ray, few walls per cell
+  double grid_cell_m = 3.0;           // DDA cell ~ a drift width: 2-3 cells and ~5 wall tests per ray (tests/bench)
   double join_tolerance_m = 1e-6;     // wall ends closer than this count as joined
   std::int64_t closure_rays = 3600;   // rays fanned from the start by the closedness check
   double closure_range_m = 1.0e5;     // a ray longer than this has escaped
@@ -124,8 +131,9 @@ struct WorldParams {
   bool IsValid(std::string* why) const;
 };
 
-// A wall segment as the ray caster stores it, once per grid cell it touches: origin and
-// edge vector inline so a cell's tests read one contiguous block.
+// A wall segment as the ray caster stores it, once per grid cell it touches (twice, once
+// per direction, if two-sided): origin and edge vector inline so a cell's tests read one
+// contiguous block.
 struct PackedSegment {
   double ax, ay, ex, ey;
   std::uint32_t index;  // into World::walls()

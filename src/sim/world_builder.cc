@@ -138,7 +138,8 @@ void WorldBuilder::AddRoomAndPillar(const RoomAndPillarSpec& s) {
       const double y0 = o.y_m + s.entry_m + r * (s.pillar_y_m + s.entry_m);
       const Point2 p[4] = {{x0, y0}, {x0 + s.pillar_x_m, y0}, {x0 + s.pillar_x_m, y0 + s.pillar_y_m},
                            {x0, y0 + s.pillar_y_m}};
-      for (int k = 0; k < 4; ++k) extra_walls_.push_back(WallSegment{p[k], p[(k + 1) % 4], Material::kRock});
+      // Clockwise round the pillar, so the free space is on each wall's left.
+      for (int k = 0; k < 4; ++k) extra_walls_.push_back(WallSegment{p[(k + 1) % 4], p[k], Material::kRock, false});
     }
   }
 }
@@ -211,7 +212,7 @@ WorldGeometry WorldBuilder::Finish() {
         if (b - a <= 1e-9) return;
         walls.push_back(WallSegment{{p.x_m + a * (q.x_m - p.x_m), p.y_m + a * (q.y_m - p.y_m)},
                                     {p.x_m + b * (q.x_m - p.x_m), p.y_m + b * (q.y_m - p.y_m)},
-                                    Material::kRock});
+                                    Material::kRock, false});  // CCW piece edge: free on the left
       };
       for (const auto& [a, b] : removed) {
         emit(u, a);
@@ -227,7 +228,7 @@ WorldGeometry WorldBuilder::Finish() {
     const double dx = -std::sin(s.along_rad), dy = std::cos(s.along_rad);
     Point2 left, right;
     if (NearestWall(walls, s.point, dx, dy, &left) && NearestWall(walls, s.point, -dx, -dy, &right)) {
-      stoppings.push_back(WallSegment{right, left, Material::kStopping});
+      stoppings.push_back(WallSegment{right, left, Material::kStopping, true});  // seen from both sides
     }
   }
   walls.insert(walls.end(), stoppings.begin(), stoppings.end());

@@ -1,7 +1,7 @@
 // Simulator benchmarks. The figure: >= 20 million exact 2-D rays per second on one
 // core in the Bruceton world. Rays are laser scans (181 beams over 180 degrees, 80 m range)
-// from poses drawn uniformly over the free pixels of fixtures/worlds/bruceton.png with a
-// fixed seed; items_per_second is rays per second.
+// from poses drawn uniformly over the free pixels of fixtures/worlds/bruceton.png (0.5 m
+// or more from rock) with a fixed seed; items_per_second is rays per second.
 //   ninja -C build-sim sim_bench && build-sim/sim_bench --benchmark_filter=CastRay2
 #include <benchmark/benchmark.h>
 
@@ -27,13 +27,14 @@ struct Ray {
   double dx, dy;
 };
 
+// cell_m 0 takes the WorldParams default.
 World LoadBruceton(double cell_m) {
   FloorPlanParams params;
   const adit::Point2 start = PixelCenter(params, 1612, 438, 1580);  // SR portal
   params.start_x_m = start.x_m;
   params.start_y_m = start.y_m;
   WorldParams world_params;
-  world_params.grid_cell_m = cell_m;
+  if (cell_m > 0) world_params.grid_cell_m = cell_m;
   Outcome<World> world = LoadFloorPlan(kBruceton, params, world_params);
   if (!world.ok()) {
     std::fprintf(stderr, "%s\n", world.error().message.c_str());
@@ -42,14 +43,21 @@ World LoadBruceton(double cell_m) {
   return std::move(world).value();
 }
 
-// Scan origins on free pixels (found from the raster), 181 beams each.
+// Scan origins on free pixels at least 2 px (0.5 m) from rock, so that they are inside the
+// simplified walls too (floor_plan.h, step 3), 181 beams each.
 std::vector<Ray> ScanRays(int scans) {
   Outcome<Image> image = ReadPng(kBruceton, 1);
   if (!image.ok()) std::abort();
+  const Image& im = image.value();
   std::vector<adit::Point2> free;
-  for (int row = 0; row < image.value().height; ++row)
-    for (int col = 0; col < image.value().width; ++col)
-      if (image.value().At(col, row) == 255) free.push_back(PixelCenter(FloorPlanParams{}, image.value().height, col, row));
+  for (int row = 2; row + 2 < im.height; ++row) {
+    for (int col = 2; col + 2 < im.width; ++col) {
+      bool clear = true;
+      for (int j = -2; j <= 2 && clear; ++j)
+        for (int i = -2; i <= 2 && clear; ++i) clear = im.At(col + i, row + j) == 255;
+      if (clear) free.push_back(PixelCenter(FloorPlanParams{}, im.height, col, row));
+    }
+  }
   Rng rng(20240613);
   std::vector<Ray> rays;
   for (int s = 0; s < scans; ++s) {
@@ -83,10 +91,10 @@ void BM_CastRay2_Bruceton(benchmark::State& state) {
   for (const Ray& r : rays) total += CastRay2(world, r.origin, r.dx, r.dy, 80.0).t;
   state.counters["mean_range_m"] = total / rays.size();
 }
-BENCHMARK(BM_CastRay2_Bruceton)->Arg(100)->Arg(200)->Arg(300)->Arg(400);
+BENCHMARK(BM_CastRay2_Bruceton)->Arg(0)->Arg(100)->Arg(200)->Arg(400);  // cell cm; 0 = default (3 m)
 
 void BM_CastRay3_Bruceton(benchmark::State& state) {
-  const World world = LoadBruceton(1.0);
+  const World world = LoadBruceton(0.0);
   const std::vector<Ray> rays = ScanRays(500);
   std::size_t i = 0;
   double sum = 0.0;
@@ -104,7 +112,7 @@ void BM_CastRay3_Bruceton(benchmark::State& state) {
 BENCHMARK(BM_CastRay3_Bruceton);
 
 void BM_LoadBruceton(benchmark::State& state) {
-  for (auto _ : state) benchmark::DoNotOptimize(LoadBruceton(1.0).walls().size());
+  for (auto _ : state) benchmark::DoNotOptimize(LoadBruceton(0.0).walls().size());
 }
 BENCHMARK(BM_LoadBruceton)->Unit(benchmark::kMillisecond);
 

@@ -32,13 +32,13 @@ World Build(WorldGeometry g, double cell_m = 1.0) {
   return std::move(world).value();
 }
 
-// The oracle: every wall, no grid.
+// The oracle: every wall, no grid; a one-sided wall counts only when crossed from its left.
 double BruteForce(const World& world, const Point2& o, double dx, double dy, double t_max) {
   double best = t_max;
   for (const WallSegment& s : world.walls()) {
     const double ex = s.b.x_m - s.a.x_m, ey = s.b.y_m - s.a.y_m;
     const double den = dx * ey - dy * ex;
-    if (den == 0) continue;
+    if (den == 0 || (den < 0 && !s.two_sided)) continue;
     const double wx = s.a.x_m - o.x_m, wy = s.a.y_m - o.y_m;
     const double t = (wx * ey - wy * ex) / den, u = (wx * dy - wy * dx) / den;
     if (t >= 0 && u >= 0 && u <= 1 && t < best) best = t;
