@@ -124,6 +124,9 @@ TEST_CASE("A world with a gap or a start outside is not closed", "[world]") {
   const Outcome<World> w2 = World::Build(outside);
   REQUIRE_FALSE(w2.ok());
   CHECK(w2.error().message.find("escapes") != std::string::npos);
+  WorldGeometry clockwise = BoxWorld(0, 0, 4, 4);  // walls the wrong way round: rock inside
+  for (WallSegment& w : clockwise.walls) std::swap(w.a, w.b);
+  CHECK(World::Build(clockwise).error().message.find("escapes") != std::string::npos);
   WorldGeometry bad_region = BoxWorld(0, 0, 4, 4);
   std::swap(bad_region.regions[0].polygon[0], bad_region.regions[0].polygon[2]);
   bad_region.regions[0].polygon = {{0, 0}, {0, 4}, {4, 4}, {4, 0}};  // clockwise
