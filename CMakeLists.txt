@@ -39,9 +39,12 @@ add_subdirectory(src/import)
 if(ADIT_ROSBAG)
   add_subdirectory(src/rosbag)
 endif()
+add_subdirectory(src/slam)
+include(src/slam/scan_matching.cmake)  # adit_scan_matching: its own library, see the file
 add_subdirectory(src/control)
 add_subdirectory(src/mission)
 add_subdirectory(src/core)
+add_subdirectory(src/sim)
 add_subdirectory(src/cli)
 
 if(ADIT_TESTS)

@@ -26,7 +26,7 @@ run_case() {  # run_case NAME INPUT OUTDIR
   cp "$input" "$out/input.${input##*.}"
   (cd "$out" && "$adit" import "input.${input##*.}" --out frames.adit > import.txt &&
     sha256sum frames.adit > frames.sha256 &&
-    "$adit" replay frames.adit --out replay --start --params "$root/fixtures/params/replay.yaml" --quiet &&
+    "$adit" replay frames.adit --out replay --start --params "$root/fixtures/params/replay.yaml" --quiet > replay.txt &&
     mv replay/trace.jsonl trace.jsonl)
 }
 

@@ -15,7 +15,7 @@ function(adit_add_test name)
   catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TEST_PREFIX "${name}:")
 endfunction()
 
-foreach(layer base io import rosbag control mission core cli sim)
+foreach(layer base io import rosbag slam control mission core sim cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     # A layer's tests build only when its library does (rosbag is optional).
     if(NOT layer STREQUAL "cli" AND NOT TARGET adit_${layer})
@@ -25,8 +25,16 @@ foreach(layer base io import rosbag control mission core cli sim)
   endif()
 endforeach()
 
-if(ADIT_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+include(slam/scan_matching_tests.cmake)
+
+# Benchmarks are built (so they keep compiling) but never run as tests: they are run by
+# hand and their figures go to docs/benchmarks.md.
+if(ADIT_BENCH)
+  find_package(benchmark REQUIRED)
   add_subdirectory(bench)
+  foreach(part sim scan_matching slam)
+    include(bench/${part}.cmake)
+  endforeach()
 endif()
 
 # The golden harness (ci/golden.sh): every case in fixtures/ against golden/, byte for byte.
