@@ -4,5 +4,6 @@ adit_add_test(sim_test
   vehicle_model_test.cc
   fault_plan_test.cc
   floor_plan_test.cc
+  params_test.cc
   world_test.cc
   LIBS adit_sim)

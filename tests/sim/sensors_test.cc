@@ -133,6 +133,22 @@ TEST_CASE("A tilt sweep of a flat floor: every floor return lies on z = 0", "[se
   CHECK(floor_points == 16 * 119);  // beams -59..59 degrees
 }
 
+TEST_CASE("Lasers see a beam across the drift and a rubble pile at their exact distances", "[sensors]") {
+  WorldBuilder obstacles("obstacles");
+  obstacles.AddBeam({5, -4, 0.5}, {5, 4, 0.5}, 0.1);  // level with the horizontal laser
+  obstacles.AddRubble({-8, 0}, 0.0, 2.0, 4.0, 0.5, 0.0);
+  const World world = Drift(4.0, 3.0, &obstacles);
+  Rng rng(1);
+  const LaserScan scan = SimulateScan(world, At(0, 0, 0.5, 0, 0, 0), Exact(), 1, rng);
+  for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
+    const double a = BeamAngle(scan, i);
+    if (std::abs(a) < 35 * kPi / 180) CHECK(scan.ranges_m[i] == Approx(4.9 / std::cos(a)).epsilon(1e-6));
+  }
+  // Backwards at z = 0.25: the mound's section there reaches 1 * sqrt(1 - 0.25) from x = -8.
+  CHECK(BeamRange(world, {0, 0, 0.25}, {-1, 0, 0}, 80) == Approx(8.0 - std::sqrt(0.75)).epsilon(1e-12));
+  CHECK(BeamRange(world, {0, 0, 0.6}, {-1, 0, 0}, 80) == Approx(50.0).epsilon(1e-12));  // over it: the end wall
+}
+
 TEST_CASE("Mud gives no return and still water mirrors the beam", "[sensors]") {
   WorldBuilder mud("mud");
   mud.AddWater({{1, -4}, {8, -4}, {8, 4}, {1, 4}}, 0.05, Material::kNoReturn);
