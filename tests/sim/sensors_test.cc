@@ -91,6 +91,25 @@ TEST_CASE("Vertical laser sees the roof at (H - z) / sin a and the floor at z / 
   }
 }
 
+TEST_CASE("On a slope the vehicle pitches and the vertical laser follows the floor", "[sensors]") {
+  WorldBuilder b("ramp");
+  b.AddDrift({"d", {{-50, 0}, {50, 0}}, {-5.0, 5.0}, 8.0, 3.0});  // rises 0.1 m per m
+  b.SetStart({0, 0, 0});
+  const World world = World::Build(b.Finish()).value();
+  const Isometry3 T_world_base = VehiclePose3(world, Pose2{10, 0, 0}, 2.0, 1.2);
+  CHECK(T_world_base.translation().z() == Approx(1.0));
+  const Eigen::Vector3d nose = T_world_base.linear() * Eigen::Vector3d::UnitX();
+  CHECK(std::atan2(nose.z(), nose.x()) == Approx(std::atan(0.1)));  // nose up the slope
+  // A vertical-laser beam parallel to the floor (a = 0 in the pitched sensor frame) runs
+  // 0.7 m above the floor, so it meets only the end wall x = 50, at (50 - x) / cos(pitch).
+  Rng rng(1);
+  const Isometry3 T = T_world_base * MountToIsometry(DefaultMount(SensorKind::kLaserVertical));
+  const double pitch = std::atan(0.1);
+  CHECK(T.translation().x() == Approx(10 + std::cos(pitch) - 0.7 * std::sin(pitch)));
+  const LaserScan scan = SimulateScan(world, T, Exact(), 2, rng);
+  CHECK(scan.ranges_m[90] == Approx((50 - T.translation().x()) / std::cos(pitch)).epsilon(1e-6));
+}
+
 TEST_CASE("Upward laser measures the drift's cross-section", "[sensors]") {
   const World world = Drift(2.0, 3.0);
   Rng rng(1);

@@ -112,6 +112,27 @@ TEST_CASE("Builder joins drifts: junction open and dead ends and stopping closed
   CHECK(leg.t == Approx(std::hypot(10.0, 10.0)).margin(1e-9));
 }
 
+TEST_CASE("Room and pillar: entries and cross-cuts run through and loop round the pillars", "[world]") {
+  WorldBuilder b("panel");
+  RoomAndPillarSpec rp;  // 3 x 2 pillars of 8 m, entries 5 m: 44 x 31 m
+  rp.origin = {0, 0};
+  b.AddRoomAndPillar(rp);
+  b.SetStart({2.5, 2.5, 0});
+  const World world = Build(b.Finish());
+  // Along the middle entry (y = 15.5) from the west wall to the east wall: 44 m clear.
+  CHECK(CastRay2(world, {0.5, 15.5}, 1, 0, 100).t == Approx(43.5).margin(1e-12));
+  // Along a cross-cut (x = 15.5) from the south wall to the north wall.
+  CHECK(CastRay2(world, {15.5, 0.5}, 0, 1, 100).t == Approx(30.5).margin(1e-12));
+  // From inside an entry towards a pillar face: pillar (5..13, 5..13).
+  CHECK(CastRay2(world, {9, 2.5}, 0, 1, 100).t == Approx(2.5).margin(1e-12));
+  // The floor and roof cover the whole section.
+  double floor = -1, roof = -1;
+  CHECK(world.FloorAt(40, 28, &floor));
+  CHECK(world.CeilingAt(40, 28, &roof));
+  CHECK(floor == 0.0);
+  CHECK(roof == Approx(2.2));
+}
+
 TEST_CASE("A world with a gap or a start outside is not closed", "[world]") {
   WorldGeometry open = BoxWorld(0, 0, 4, 4);
   open.walls[1].b.y_m = 3.0;  // a 1 m gap in the east wall
