@@ -96,7 +96,7 @@ double BeamRange(const World& world, const Eigen::Vector3d& origin, const Eigen:
 // distance driven (Thrun, Burgard, Fox, Probabilistic Robotics, 5.4: noise proportional to
 // the motion), sigma = k * sqrt(distance), plus optional biases from the fault plan.
 struct OdometryParams {
-  bool enabled = true;                        // some vehicles have none (the cart)
+  bool enabled = true;                        // false: the runner makes no odometry frames (the cart had none)
   double distance_sigma_m_per_sqrt_m = 0.02;  // 2 cm after 1 m, 20 cm after 100 m: wheel slip
   double yaw_sigma_rad_per_sqrt_m = 0.005;    // 0.3 deg after 1 m: skid steering scrub
   std::int64_t period_us = 20000;             // 50 Hz

@@ -2,7 +2,7 @@
 // core in the Bruceton world. Rays are laser scans (181 beams over 180 degrees, 80 m range)
 // from poses drawn uniformly over the free pixels of fixtures/worlds/bruceton.png (0.5 m
 // or more from rock) with a fixed seed; items_per_second is rays per second.
-//   ninja -C build-sim sim_bench && build-sim/sim_bench --benchmark_filter=CastRay2
+//   ninja -C build-sim sim_bench && build-sim/tests/sim_bench --benchmark_filter=CastRay2
 #include <benchmark/benchmark.h>
 
 #include <cmath>
