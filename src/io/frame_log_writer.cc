@@ -27,10 +27,13 @@ FrameLogWriter::~FrameLogWriter() {
 }
 
 Status FrameLogWriter::Append(const Frame& frame) {
-  const std::string where = path_ + ": frame " + std::to_string(records_written_) + ": ";
-  if (file_ == nullptr) return Error{where + "the writer is closed"};
-  if (auto why = CheckFrame(frame, sensors_)) return Error{where + *why};
-  if (auto why = time_order_.Accept(frame)) return Error{where + *why};
+  // The message prefix is built only on the error path: Append runs once per frame.
+  auto fail = [this](const std::string& why) {
+    return Error{path_ + ": frame " + std::to_string(records_written_) + ": " + why};
+  };
+  if (file_ == nullptr) return fail("the writer is closed");
+  if (auto why = CheckFrame(frame, sensors_)) return fail(*why);
+  if (auto why = time_order_.Accept(frame)) return fail(*why);
   if (Status status = WriteBytes(EncodeFrameRecord(frame))) return status;
   ++records_written_;
   return std::nullopt;
