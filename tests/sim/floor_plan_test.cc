@@ -95,6 +95,22 @@ TEST_CASE("Bruceton world: the 25 m scale bar measures 25 m within 2 %", "[floor
   CHECK(LoadFloorPlan(kBruceton, BrucetonParams(1340, 1560)).ok());
   // The plan spans ~438 x 403 m (4 px rock margins included).
   CHECK(world.value().walls().size() > 200);
+  // Simplification kept the walls simple: no two walls cross (they may share ends).
+  const auto& walls = world.value().walls();
+  int crossings = 0;
+  for (std::size_t i = 0; i < walls.size(); ++i) {
+    for (std::size_t j = i + 1; j < walls.size(); ++j) {
+      const WallSegment& p = walls[i];
+      const WallSegment& q = walls[j];
+      auto side = [](const Point2& a, const Point2& b, const Point2& c) {
+        return (b.x_m - a.x_m) * (c.y_m - a.y_m) - (b.y_m - a.y_m) * (c.x_m - a.x_m);
+      };
+      const double d1 = side(p.a, p.b, q.a), d2 = side(p.a, p.b, q.b);
+      const double d3 = side(q.a, q.b, p.a), d4 = side(q.a, q.b, p.b);
+      if (((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0))) ++crossings;
+    }
+  }
+  CHECK(crossings == 0);
 }
 
 TEST_CASE("Floor-plan errors name the file and the pixel", "[floor_plan]") {
