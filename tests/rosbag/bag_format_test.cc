@@ -6,6 +6,8 @@
 // still reads; not-a-bag, other versions and cuts are errors.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/LaserScan.h>
@@ -27,8 +29,10 @@ namespace {
 
 std::string Fixture(const std::string& name) { return std::string(ADIT_SOURCE_DIR) + "/fixtures/logs/" + name; }
 
+// Unique per process: ctest runs test cases of several builds at once.
 std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("adit_bag_format_test_" + name)).string();
+  const std::string file = "adit_bag_format_test_" + std::to_string(::getpid()) + "_" + name;
+  return (std::filesystem::temp_directory_path() / file).string();
 }
 
 struct OracleMessage {

@@ -1,18 +1,16 @@
-// The ROS 1 bag importer (rosbag/bag_reader.h): the fixture cuts of the Intel, fr079 and
-// fr-clinic bags import with the right counts, beams, angles, stamps and laser mounts, and
-// the same frames as librosbag_storage + the ROS message types give (the oracle); bags
-// written here check topic choice, the errors that list topics, zero stamps and stamp
-// ordering; garbage, empty, cut, damaged and missing files give errors, never a crash. A
-// [shared] case imports the three whole bags of ../shared/data when that folder exists.
+// The ROS 1 bag importer (rosbag/bag_reader.h) on bags written here with
+// librosbag_storage: topic choice by type and name, the errors that list topics, REP-117
+// ranges, zero stamps and stamp order; garbage, empty, cut, damaged and missing files give
+// errors, never a crash. Real bags: bag_fixture_test.cc.
 #include <catch2/catch.hpp>
 
-#include <rosbag/bag.h>
-#include <rosbag/view.h>
+#include <unistd.h>
+
 #include <nav_msgs/Odometry.h>
+#include <rosbag/bag.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/Header.h>
 
-#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -21,18 +19,17 @@
 
 #include "io/file.h"
 #include "io/frame_validate.h"
-#include "rosbag/bag_convert.h"
 #include "rosbag/bag_reader.h"
 
 namespace adit {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 std::string Fixture(const std::string& name) { return std::string(ADIT_SOURCE_DIR) + "/fixtures/logs/" + name; }
 
+// Unique per process: ctest runs test cases of several builds at once.
 std::string TempPath(const std::string& name) {
-  return (std::filesystem::temp_directory_path() / ("adit_bag_reader_test_" + name)).string();
+  const std::string file = "adit_bag_reader_test_" + std::to_string(::getpid()) + "_" + name;
+  return (std::filesystem::temp_directory_path() / file).string();
 }
 
 int CountInvalidFrames(const ImportedLog& log) {
@@ -59,41 +56,6 @@ LaserScan FirstScan(const ImportedLog& log) {
   return LaserScan{};  // no scan: its empty ranges fail the caller's checks
 }
 
-TEST_CASE("fixture: the first 60 s of the Intel bag", "[bag][fixture]") {
-  const ImportedLog log = Read(Fixture("intel-first60s.bag"));
-  CHECK(log.stats.lines == 1503);
-  CHECK(log.stats.scans == 306);
-  CHECK(log.stats.odometry == 598);
-  CHECK(log.frames.size() == 904);
-  CHECK(log.stats.skipped == std::map<std::string, std::int64_t>{{"/tf", 598}, {"/tf_static", 1}});
-  CHECK(log.stats.time_repairs == 0);
-  CHECK(log.frames.front().time_us == 976052857337284);  // /odom header.stamp 976052857.337283969
-  const LaserScan& scan = FirstScan(log);
-  CHECK(scan.ranges_m.size() == 180);
-  CHECK(scan.angle_min_rad == static_cast<float>(-kPi / 2));  // float in the message
-  CHECK(scan.angle_increment_rad == Approx(kPi / 179).epsilon(1e-6));
-  CHECK(scan.range_max_m == 80.0f);
-  CHECK(log.frames[1].time_us == 976052857337530);  // the first scan's stamp
-  CHECK(std::holds_alternative<LaserScan>(log.frames[1].data));
-  CHECK(log.sensors.sensors[0].T_base_sensor.x_m == 0.0);  // tf_static: laser at the base
-}
-
-TEST_CASE("fixture: fr079 and fr-clinic carry their laser mounts", "[bag][fixture]") {
-  const ImportedLog fr079 = Read(Fixture("fr079-first60s.bag"));
-  CHECK(fr079.stats.scans == 279);
-  CHECK(fr079.stats.odometry == 504);
-  CHECK(FirstScan(fr079).ranges_m.size() == 360);
-  CHECK(FirstScan(fr079).angle_increment_rad == Approx(kPi / 359).epsilon(1e-6));
-  CHECK(fr079.sensors.sensors[0].T_base_sensor.x_m == Approx(0.04));
-  CHECK(fr079.frames.front().time_us == 1211520329);  // relative stamps, as in fr079.clf
-  const ImportedLog clinic = Read(Fixture("fr-clinic_robotlaser-first240s.bag"));
-  CHECK(clinic.stats.scans == 128);
-  CHECK(clinic.stats.odometry == 128);
-  CHECK(FirstScan(clinic).ranges_m.size() == 181);
-  CHECK(FirstScan(clinic).range_max_m == 81.9f);
-  CHECK(clinic.sensors.sensors[0].T_base_sensor.x_m == Approx(0.22));
-}
-
 sensor_msgs::LaserScan Scan(double stamp_s, std::vector<float> ranges) {
   sensor_msgs::LaserScan scan;
   scan.header.stamp = ros::Time(stamp_s);
@@ -116,8 +78,8 @@ nav_msgs::Odometry Odom(double stamp_s, double x_m) {
 }
 
 // A bag with two scan topics, odometry received out of stamp order, and a zero stamp.
-std::string WriteTestBag() {
-  const std::string path = TempPath("topics.bag");
+std::string WriteTestBag(const std::string& name) {
+  const std::string path = TempPath(name);
   rosbag::Bag bag(path, rosbag::bagmode::Write);
   const float inf = std::numeric_limits<float>::infinity();
   bag.write("/scan", ros::Time(10.0), Scan(10.0, {1.0f, inf, std::nanf("")}));
@@ -131,7 +93,7 @@ std::string WriteTestBag() {
 }
 
 TEST_CASE("topics are chosen by type, ties by name, or as asked", "[bag]") {
-  const std::string path = WriteTestBag();
+  const std::string path = WriteTestBag("choice.bag");
   const ImportedLog by_type = Read(path);
   CHECK(FirstScan(by_type).ranges_m == std::vector<float>{2.0f, 2.0f, 2.0f});  // "/base_scan" < "/scan"
   CHECK(by_type.stats.skipped == std::map<std::string, std::int64_t>{{"/chatter", 1}, {"/scan", 2}});
@@ -143,7 +105,7 @@ TEST_CASE("topics are chosen by type, ties by name, or as asked", "[bag]") {
 }
 
 TEST_CASE("frames are ordered by stamp; a zero stamp takes the receive time", "[bag]") {
-  const std::string path = WriteTestBag();
+  const std::string path = WriteTestBag("order.bag");
   const ImportedLog log = Read(path, {"/scan", ""});
   std::remove(path.c_str());
   REQUIRE(log.frames.size() == 4);
@@ -156,7 +118,7 @@ TEST_CASE("frames are ordered by stamp; a zero stamp takes the receive time", "[
 }
 
 TEST_CASE("errors name the bag and list its topics", "[bag]") {
-  const std::string path = WriteTestBag();
+  const std::string path = WriteTestBag("errors.bag");
   const std::string topics =
       "topics: /base_scan (sensor_msgs/LaserScan) /chatter (std_msgs/Header) /odom (nav_msgs/Odometry) "
       "/scan (sensor_msgs/LaserScan)";
@@ -254,92 +216,6 @@ TEST_CASE("damaged bytes anywhere give an error or valid frames, never a crash",
   std::remove(path.c_str());
   CHECK(errors > 0);   // the sweep did reach parts that matter
   CHECK(imports > 0);  // and parts that do not (padding, the index the reader does not use)
-}
-
-// A total order on frames, to compare two readers whose order differs only among frames of
-// equal time (rosbag orders equal receive times by its index, the reader by file position).
-std::vector<double> Key(const Frame& frame) {
-  std::vector<double> key = {static_cast<double>(frame.time_us), static_cast<double>(frame.data.index())};
-  if (const auto* scan = std::get_if<LaserScan>(&frame.data)) key.insert(key.end(), scan->ranges_m.begin(), scan->ranges_m.end());
-  if (const auto* odom = std::get_if<Odometry>(&frame.data)) key.insert(key.end(), {odom->x_m, odom->y_m, odom->yaw_rad});
-  return key;
-}
-
-void SortByKey(std::vector<Frame>* frames) {
-  std::sort(frames->begin(), frames->end(), [](const Frame& a, const Frame& b) { return Key(a) < Key(b); });
-}
-
-// The frames librosbag_storage and the ROS message types give, converted by the same rules.
-std::vector<Frame> FramesWithRosbag(const std::string& path) {
-  rosbag::Bag bag(path, rosbag::bagmode::Read);
-  std::vector<Frame> frames;
-  for (const rosbag::MessageInstance& m : rosbag::View(bag)) {
-    if (const auto scan = m.instantiate<sensor_msgs::LaserScan>()) {
-      RosLaserScan decoded;
-      decoded.range_min = scan->range_min;
-      decoded.range_max = scan->range_max;
-      decoded.angle_min = scan->angle_min;
-      decoded.angle_increment = scan->angle_increment;
-      decoded.ranges = scan->ranges;
-      LaserScan converted;
-      REQUIRE_FALSE(ConvertScan(decoded, kBagLaserId, &converted).has_value());
-      frames.push_back({StampToUs({scan->header.stamp.sec, scan->header.stamp.nsec}), converted});
-    } else if (const auto odom = m.instantiate<nav_msgs::Odometry>()) {
-      const auto& q = odom->pose.pose.orientation;
-      frames.push_back({StampToUs({odom->header.stamp.sec, odom->header.stamp.nsec}),
-                        Odometry{kBagOdometryId, odom->pose.pose.position.x, odom->pose.pose.position.y,
-                                 YawOf({q.x, q.y, q.z, q.w})}});
-    }
-  }
-  SortByKey(&frames);
-  return frames;
-}
-
-TEST_CASE("the fixtures give the frames librosbag_storage gives", "[bag][fixture]") {
-  for (const char* name : {"intel-first60s.bag", "fr079-first60s.bag", "fr-clinic_robotlaser-first240s.bag"}) {
-    INFO(name);
-    ImportedLog log = Read(Fixture(name));
-    const std::vector<Frame> oracle = FramesWithRosbag(Fixture(name));
-    SortByKey(&log.frames);
-    REQUIRE(log.frames.size() == oracle.size());
-    for (std::size_t i = 0; i < oracle.size(); ++i) {
-      INFO("frame " << i);
-      REQUIRE(log.frames[i].time_us == oracle[i].time_us);
-      REQUIRE(log.frames[i].data.index() == oracle[i].data.index());
-      if (const auto* scan = std::get_if<LaserScan>(&log.frames[i].data)) {
-        const auto& expected = std::get<LaserScan>(oracle[i].data);
-        CHECK(scan->ranges_m == expected.ranges_m);
-        CHECK(scan->angle_min_rad == expected.angle_min_rad);
-        CHECK(scan->angle_increment_rad == expected.angle_increment_rad);
-        CHECK(scan->range_max_m == expected.range_max_m);
-      } else {
-        const auto& odom = std::get<Odometry>(log.frames[i].data);
-        const auto& expected = std::get<Odometry>(oracle[i].data);
-        CHECK(odom.x_m == expected.x_m);
-        CHECK(odom.y_m == expected.y_m);
-        CHECK(odom.yaw_rad == expected.yaw_rad);
-      }
-    }
-  }
-}
-
-TEST_CASE("the three bags of shared/data import whole", "[bag][shared]") {
-  const std::string dir = std::string(ADIT_SOURCE_DIR) + "/../shared/data/carmen/inesctec_slam_benchmark/";
-  if (!std::filesystem::exists(dir)) {
-    SUCCEED("../shared/data is absent: skipped");
-    return;
-  }
-  const ImportedLog intel = Read(dir + "intel.orig.bag");
-  CHECK(intel.stats.scans == 13631);
-  CHECK(intel.stats.odometry == 26915);
-  CHECK(intel.frames.size() == 40546);
-  const ImportedLog fr079 = Read(dir + "fr079.orig.bag");
-  CHECK(fr079.stats.scans == 4934);
-  CHECK(fr079.stats.odometry == 8951);
-  const ImportedLog clinic = Read(dir + "fr-clinic_robotlaser.orig.bag");
-  CHECK(clinic.stats.scans == 6917);
-  CHECK(clinic.stats.odometry == 6917);
-  CHECK(UsToSeconds(clinic.frames.back().time_us) == Approx(1232663298.32));
 }
 
 }  // namespace
