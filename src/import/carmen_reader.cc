@@ -100,14 +100,14 @@ std::uint16_t LaserId(CarmenMessage message) {
 
 // Pass 2: the front-laser records that repeat the chosen front laser are dropped (counted
 // as skipped); the rest keep their line order.
-std::vector<CarmenRecord> KeepRecords(ParsedLines& parsed, CarmenMessage front) {
+std::vector<CarmenRecord> KeepRecords(CarmenMessage front, ParsedLines* parsed) {
   std::vector<CarmenRecord> kept;
-  kept.reserve(parsed.records.size());
-  for (CarmenRecord& r : parsed.records) {
+  kept.reserve(parsed->records.size());
+  for (CarmenRecord& r : parsed->records) {
     const bool front_kind = r.message == CarmenMessage::kFlaser || r.message == CarmenMessage::kRobotLaser1 ||
                             r.message == CarmenMessage::kRawLaser1;
     if (front_kind && r.message != front) {
-      ++parsed.stats.skipped[CarmenMessageName(r.message)];
+      ++parsed->stats.skipped[CarmenMessageName(r.message)];
       continue;
     }
     kept.push_back(std::move(r));
@@ -139,7 +139,7 @@ Outcome<ImportedLog> ParseCarmen(std::string_view text, const std::string& name)
   const bool odometry_from_laser = !parsed.present[Index(CarmenMessage::kOdom)];
   ImportedLog log;
   log.sensors = MakeSensors(parsed, front);
-  std::vector<CarmenRecord> records = KeepRecords(parsed, front);
+  std::vector<CarmenRecord> records = KeepRecords(front, &parsed);
   log.stats = parsed.stats;
   // Pass 3: the time policy (carmen_time.h).
   std::vector<CarmenTimedLine> timed(records.size());
