@@ -11,6 +11,20 @@ add_executable(adit
   replay_command.cc
 )
 target_link_libraries(adit PRIVATE adit_core adit_import adit_io adit_slam CLI11::CLI11)
+# `adit run` and `adit certify` need the closed loop (src/run), once the top level adds it.
+if(TARGET adit_run)
+  target_sources(adit PRIVATE run_command.cc)
+  target_link_libraries(adit PRIVATE adit_run)
+  target_compile_definitions(adit PRIVATE ADIT_HAVE_RUN)
+endif()
+# The commit goes into the reproduction line `adit run` prints (never into its output files,
+# so golden files do not change with every commit). Read at configure time.
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE ADIT_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE adit_git_result)
+if(NOT adit_git_result EQUAL 0 OR ADIT_GIT_COMMIT STREQUAL "")
+  set(ADIT_GIT_COMMIT unknown)
+endif()
+set_source_files_properties(run_command.cc PROPERTIES COMPILE_DEFINITIONS ADIT_GIT_COMMIT="${ADIT_GIT_COMMIT}")
 if(ADIT_ROSBAG)
   target_link_libraries(adit PRIVATE adit_rosbag)
   target_compile_definitions(adit PRIVATE ADIT_HAVE_ROSBAG)

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace adit::cli {
@@ -38,5 +39,26 @@ struct OptimizeArgs {
   bool sesync_check = false;      // also minimise SE-Sync's objective from the optimum
 };
 int RunOptimize(const OptimizeArgs& args);
+
+struct RunArgs {
+  std::string scenario;                // a scenario file (docs/scenarios.md)
+  std::string out_dir;
+  std::optional<std::int64_t> seed;    // empty: the scenario's seed
+  bool quiet = false;                  // no progress on stderr
+};
+// Exit 0 when every expectation passes, 1 when one fails or the scenario is bad, 2 on I/O.
+int RunRun(const RunArgs& args);
+
+struct CertifyArgs {
+  std::string catalogue;               // a folder of scenario files
+  std::string out_dir;
+  std::int64_t seeds = 1;              // seeds 1..N per scenario
+  std::string requirements = "docs/requirements.md";
+  bool quiet = false;
+};
+int RunCertify(const CertifyArgs& args);
+
+// `adit run ... --seed N --out DIR  # commit <hash>`: the line that reproduces a run.
+std::string ReproduceLine(const std::string& scenario_path, std::uint64_t seed, const std::string& out_dir);
 
 }  // namespace adit::cli

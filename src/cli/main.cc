@@ -47,6 +47,15 @@ int main(int argc, char** argv) {
   optimize->add_option("--iterations-max", optimize_args.iterations_max, "bound on Levenberg-Marquardt iterations")->capture_default_str();
   optimize->add_flag("--sesync-check", optimize_args.sesync_check, "also refine SE-Sync's objective from the optimum and print it (sesync_objective_refined)");
 
+#ifdef ADIT_HAVE_RUN
+  RunArgs run_args;
+  CLI::App* run = app.add_subcommand("run", "run a scenario closed loop (simulator + core); writes frames, trace, truth and summary into DIR");
+  run->add_option("SCENARIO", run_args.scenario, "the scenario file (docs/scenarios.md)")->required();
+  run->add_option("--seed", run_args.seed, "random seed (default: the scenario's)");
+  run->add_option("--out", run_args.out_dir, "output folder (created)")->required();
+  run->add_flag("--quiet", run_args.quiet, "no progress on stderr");
+#endif
+
   CLI11_PARSE(app, argc, argv);
 
   if (*import) return RunImport(import_args);
@@ -55,5 +64,8 @@ int main(int argc, char** argv) {
   if (*replay) return RunReplay(replay_args);
   if (*print) return RunParamsPrint(params_path);
   if (*optimize) return RunOptimize(optimize_args);
+#ifdef ADIT_HAVE_RUN
+  if (*run) return RunRun(run_args);
+#endif
   return 2;
 }

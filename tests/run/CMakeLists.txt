@@ -1,0 +1,14 @@
+adit_add_test(run_test
+  certify_test.cc
+  expectations_test.cc
+  runner_test.cc
+  scenario_yaml_test.cc
+  LIBS adit_run adit_sim)
+
+# Replay equals record through the command line, exactly as a user checks it:
+# adit run, then adit replay DIR/frames.adit --params DIR/params.yaml, then cmp the traces.
+if(TARGET adit)
+  add_test(NAME run_record_replay_cli
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/record_replay.sh $<TARGET_FILE:adit> fixtures/run/tiny.yaml
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+endif()
