@@ -2,9 +2,11 @@
 # terminal), files and printing.
 find_package(CLI11 REQUIRED)
 add_executable(adit
+  eval_command.cc
   import_command.cc
   log_commands.cc
   main.cc
+  map_command.cc
   optimize_command.cc
   params_command.cc
   params_file.cc

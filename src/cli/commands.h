@@ -40,6 +40,24 @@ struct OptimizeArgs {
 };
 int RunOptimize(const OptimizeArgs& args);
 
+struct MapArgs {
+  std::string log;               // frame log, ROS 1 bag (.bag) or CARMEN log
+  std::string out_dir;
+  bool no_odometry = false;      // map from the laser alone
+  bool odometry_only = false;    // write the raw odometry at the scan stamps, no SLAM
+  bool no_loop_closure = false;
+  bool no_grid = false;          // skip the occupancy grid
+  bool quiet = false;            // no progress on stderr
+};
+int RunMap(const MapArgs& args);
+
+struct EvalRelationsArgs {
+  std::string trajectory;        // TUM
+  std::string relations;         // Kuemmerle et al. 2009 relations file
+  double max_duration_s = 0.0;   // > 0: only relations no longer than this
+};
+int RunEvalRelations(const EvalRelationsArgs& args);
+
 struct RunArgs {
   std::string scenario;                // a scenario file (docs/scenarios.md)
   std::string out_dir;

@@ -47,6 +47,24 @@ int main(int argc, char** argv) {
   optimize->add_option("--iterations-max", optimize_args.iterations_max, "bound on Levenberg-Marquardt iterations")->capture_default_str();
   optimize->add_flag("--sesync-check", optimize_args.sesync_check, "also refine SE-Sync's objective from the optimum and print it (sesync_objective_refined)");
 
+  MapArgs map_args;
+  CLI::App* map = app.add_subcommand("map", "2-D SLAM over a log (frame log, .bag or CARMEN): DIR/trajectory.tum, graph.g2o, map.pgm/.yaml/.png, summary.json");
+  map->add_option("LOG", map_args.log, "the log")->required()->check(CLI::ExistingFile);
+  map->add_option("--out", map_args.out_dir, "output folder (created)")->required();
+  map->add_flag("--no-odometry", map_args.no_odometry, "ignore wheel odometry (laser only)");
+  map->add_flag("--odometry-only", map_args.odometry_only, "write the raw odometry nearest each scan stamp instead of SLAM");
+  map->add_flag("--no-loop-closure", map_args.no_loop_closure, "consecutive edges only");
+  map->add_flag("--no-grid", map_args.no_grid, "do not render the occupancy grid");
+  map->add_flag("--quiet", map_args.quiet, "no progress on stderr");
+
+  CLI::App* eval = app.add_subcommand("eval", "evaluate trajectories");
+  eval->require_subcommand(1);
+  EvalRelationsArgs eval_args;
+  CLI::App* relations = eval->add_subcommand("relations", "Kuemmerle et al. 2009 relative error of a TUM trajectory against a relations file, as JSON");
+  relations->add_option("TRAJECTORY", eval_args.trajectory, "TUM trajectory")->required()->check(CLI::ExistingFile);
+  relations->add_option("RELATIONS", eval_args.relations, "relations file")->required()->check(CLI::ExistingFile);
+  relations->add_option("--max-duration-s", eval_args.max_duration_s, "only relations with |t2 - t1| <= this (0: all)")->capture_default_str();
+
 #ifdef ADIT_HAVE_RUN
   RunArgs run_args;
   CLI::App* run = app.add_subcommand("run", "run a scenario closed loop (simulator + core); writes frames, trace, truth and summary into DIR");
@@ -67,5 +85,7 @@ int main(int argc, char** argv) {
 #ifdef ADIT_HAVE_RUN
   if (*run) return RunRun(run_args);
 #endif
+  if (*map) return RunMap(map_args);
+  if (*relations) return RunEvalRelations(eval_args);
   return 2;
 }

@@ -8,5 +8,7 @@ add_library(adit_io STATIC
   frame_log_reader.cc
   frame_log_writer.cc
   frame_validate.cc
+  map_writers.cc
 )
-target_link_libraries(adit_io PUBLIC adit_base PRIVATE yaml-cpp)
+find_package(PNG REQUIRED)
+target_link_libraries(adit_io PUBLIC adit_base PRIVATE yaml-cpp PNG::PNG)

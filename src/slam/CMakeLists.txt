@@ -5,11 +5,17 @@ find_path(CHOLMOD_INCLUDE_DIR cholmod.h PATHS /usr/include/suitesparse REQUIRED)
 
 add_library(adit_slam STATIC
   chordal_init.cc
+  local_map.cc
+  loop_closure.cc
+  occupancy_grid.cc
   pose_graph.cc
   pose_graph_io.cc
   pose_graph_optimizer.cc
+  relations_eval.cc
+  slam2d.cc
   sparse_cholesky.cc
 )
-target_link_libraries(adit_slam PUBLIC adit_base adit_io Eigen3::Eigen PRIVATE ${CHOLMOD_LIB})
+# adit_scan_matching: 2-D SLAM (slam2d.cc, loop_closure.cc) matches scans and local maps.
+target_link_libraries(adit_slam PUBLIC adit_base adit_io adit_scan_matching Eigen3::Eigen PRIVATE ${CHOLMOD_LIB})
 # Private: no other file may see cholmod.h.
 target_include_directories(adit_slam PRIVATE ${CHOLMOD_INCLUDE_DIR})

@@ -1,0 +1,218 @@
+// `adit map LOG --out DIR [--no-odometry] [--odometry-only] [--no-loop-closure]`: offline 2-D
+// SLAM (slam/slam2d.h) over a frame log, a ROS 1 bag (.bag) or a CARMEN log. Writes
+//   DIR/trajectory.tum   one pose per scan at the scan's own stamp (TUM, for evo and
+//                        `adit eval relations`)
+//   DIR/graph.g2o        the optimised graph of local maps
+//   DIR/map.pgm, map.yaml, map.png   the occupancy grid (ROS map_server form) and a picture
+//   DIR/summary.json     counts (scans, fallbacks, local maps, loop closures)
+// and prints its wall time to stdout; progress goes to stderr. Frames are fed in log order,
+// exactly as Core::Step will feed them. --odometry-only writes the raw odometry nearest each
+// scan's stamp instead of SLAM (the evaluator's reference check).
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "cli/commands.h"
+#include "import/carmen_reader.h"
+#include "io/file.h"
+#include "io/frame_log_format.h"
+#include "io/frame_log_reader.h"
+#include "io/json_writer.h"
+#include "io/map_writers.h"
+#include "slam/occupancy_grid.h"
+#include "slam/pose_graph_io.h"
+#include "slam/slam2d.h"
+#ifdef ADIT_HAVE_ROSBAG
+#include "rosbag/bag_reader.h"
+#endif
+
+namespace adit::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+struct LoadedLog {
+  SensorTable sensors;
+  std::vector<Frame> frames;
+};
+
+bool EndsWith(const std::string& text, const std::string& suffix) {
+  return text.size() >= suffix.size() && text.compare(text.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// A frame log by its magic bytes, a bag by its name, anything else as CARMEN text.
+Outcome<LoadedLog> LoadLog(const std::string& path) {
+  if (EndsWith(path, ".bag")) {
+#ifdef ADIT_HAVE_ROSBAG
+    Outcome<ImportedLog> log = ReadRosBag(path, BagImportOptions{});
+    if (!log.ok()) return log.error();
+    return LoadedLog{std::move(log.value().sensors), std::move(log.value().frames)};
+#else
+    return Error{path + ": this build has no ROS bag reader (configured with -DADIT_ROSBAG=OFF)"};
+#endif
+  }
+  Outcome<std::string> bytes = ReadFile(path);
+  if (!bytes.ok()) return bytes.error();
+  if (bytes.value().size() >= sizeof kFrameLogMagic &&
+      std::memcmp(bytes.value().data(), kFrameLogMagic, sizeof kFrameLogMagic) == 0) {
+    Outcome<FrameLogContents> log = ReadFrameLog(std::move(bytes.value()), path);
+    if (!log.ok()) return log.error();
+    if (log.value().error) return *log.value().error;
+    return LoadedLog{std::move(log.value().sensors), std::move(log.value().frames)};
+  }
+  Outcome<ImportedLog> log = ReadCarmenFile(path);
+  if (!log.ok()) return log.error();
+  return LoadedLog{std::move(log.value().sensors), std::move(log.value().frames)};
+}
+
+// The first sensor of `kind` in the table, or -1.
+int FirstSensor(const SensorTable& sensors, SensorKind kind) {
+  for (const SensorInfo& info : sensors.sensors) {
+    if (info.kind == kind) return info.id;
+  }
+  return -1;
+}
+
+// Raw odometry at each scan's stamp: the reading nearest in time (ties: the earlier). This
+// reproduces the reference figures for the Intel bag to every printed digit
+// (7.38 +- 14.35 m, 39.3 +- 53.7 deg; 0.030 m / 1.63 deg under 3 s), which linear
+// interpolation between readings (0.033 m / 1.70 deg) and the latest reading (0.029 m /
+// 1.65 deg) do not.
+std::vector<StampedPose> OdometryAtScans(const LoadedLog& log, int laser_id, int odom_id) {
+  std::vector<StampedPose> odometry;
+  std::vector<TimeUs> scan_times;
+  for (const Frame& frame : log.frames) {
+    if (const auto* o = std::get_if<Odometry>(&frame.data); o && o->sensor_id == odom_id) {
+      odometry.push_back({frame.time_us, Pose2{o->x_m, o->y_m, o->yaw_rad}});
+    } else if (const auto* s = std::get_if<LaserScan>(&frame.data); s && s->sensor_id == laser_id) {
+      scan_times.push_back(frame.time_us);
+    }
+  }
+  std::vector<StampedPose> out;
+  std::size_t j = 0;
+  for (TimeUs t : scan_times) {
+    while (j + 1 < odometry.size() && odometry[j + 1].time_us <= t) ++j;
+    std::size_t nearest = j;
+    if (j + 1 < odometry.size() && odometry[j + 1].time_us - t < t - odometry[j].time_us) nearest = j + 1;
+    out.push_back({t, odometry.empty() ? Pose2{} : odometry[nearest].T_map_base});
+  }
+  return out;
+}
+
+struct MapRun {
+  std::vector<StampedPose> trajectory;
+  slam::PoseGraph graph;
+  std::string summary;
+};
+
+// Feeds every frame to Slam2d in log order, with progress every 10 % on stderr.
+MapRun RunSlam(const LoadedLog& log, int laser_id, int odom_id, const slam::Slam2dParams& params, bool quiet) {
+  slam::Slam2d slam(params);
+  const SensorInfo* laser = log.sensors.Find(static_cast<std::uint16_t>(laser_id));
+  const Clock::time_point start = Clock::now();
+  std::size_t next_report = log.frames.size() / 10;
+  for (std::size_t i = 0; i < log.frames.size(); ++i) {
+    const Frame& frame = log.frames[i];
+    if (const auto* o = std::get_if<Odometry>(&frame.data); o && o->sensor_id == odom_id) {
+      slam.AddOdometry(frame.time_us, *o);
+    } else if (const auto* s = std::get_if<LaserScan>(&frame.data); s && s->sensor_id == laser_id) {
+      slam.AddScan(frame.time_us, *s, laser->T_base_sensor);
+    }
+    if (!quiet && i + 1 >= next_report && next_report > 0) {
+      const slam::Slam2dStats& st = slam.stats();
+      std::fprintf(stderr, "adit map: %3zu %% of frames, %lld scans, %lld local maps, %lld loop closures, %.1f s\n",
+                   (i + 1) * 100 / log.frames.size(), static_cast<long long>(st.scans),
+                   static_cast<long long>(st.local_maps), static_cast<long long>(st.loop_closures), SecondsSince(start));
+      next_report += log.frames.size() / 10;
+    }
+  }
+  const slam::Slam2dStats& st = slam.stats();
+  MapRun run{slam.Trajectory(), slam.graph(), ""};
+  run.summary = JsonLine()
+                    .Int("scans", st.scans)
+                    .Int("matched", st.matched)
+                    .Int("fallbacks", st.fallbacks)
+                    .Int("degenerate", st.degenerate)
+                    .Int("local_maps", st.local_maps)
+                    .Int("loop_candidates", st.loop_candidates)
+                    .Int("loop_closures", st.loop_closures)
+                    .Int("optimizations", st.optimizations)
+                    .Bool("use_odometry", params.use_odometry)
+                    .Bool("loop_closure", params.loop_closure.enabled)
+                    .Finish();
+  return run;
+}
+
+Status WriteGrid(const LoadedLog& log, int laser_id, const std::vector<StampedPose>& trajectory, const std::string& dir) {
+  const SensorInfo* laser = log.sensors.Find(static_cast<std::uint16_t>(laser_id));
+  std::vector<slam::PosedScan> posed;
+  std::size_t k = 0;
+  for (const Frame& frame : log.frames) {
+    const auto* s = std::get_if<LaserScan>(&frame.data);
+    if (s == nullptr || s->sensor_id != laser_id || k >= trajectory.size()) continue;
+    posed.push_back({trajectory[k++].T_map_base, s, laser->T_base_sensor});
+  }
+  Outcome<GridImage> grid = slam::RenderOccupancyGrid(posed, slam::OccupancyGridParams{});
+  if (!grid.ok()) return grid.error();
+  if (Status s = WriteFileAtomic(dir + "/map.pgm", PgmBytes(grid.value()))) return s;
+  if (Status s = WriteFileAtomic(dir + "/map.yaml", MapServerYaml(grid.value(), "map.pgm"))) return s;
+  Outcome<std::string> png = PngBytes(grid.value());
+  if (!png.ok()) return png.error();
+  return WriteFileAtomic(dir + "/map.png", png.value());
+}
+
+int Fail(const std::string& message, int code) {
+  std::fprintf(stderr, "adit: %s\n", message.c_str());
+  return code;
+}
+
+}  // namespace
+
+int RunMap(const MapArgs& args) {
+  const Clock::time_point start = Clock::now();
+  Outcome<LoadedLog> log = LoadLog(args.log);
+  if (!log.ok()) return Fail(log.error().message, 1);
+  const int laser_id = FirstSensor(log.value().sensors, SensorKind::kLaserHorizontal);
+  const int odom_id = FirstSensor(log.value().sensors, SensorKind::kOdometry);
+  if (laser_id < 0) return Fail(args.log + ": no horizontal laser in the sensor table", 1);
+  if (::mkdir(args.out_dir.c_str(), 0755) != 0 && errno != EEXIST) {
+    return Fail(args.out_dir + ": cannot create: " + std::strerror(errno), 2);
+  }
+  const double load_s = SecondsSince(start);
+  const Clock::time_point slam_start = Clock::now();
+  MapRun run;
+  if (args.odometry_only) {
+    if (odom_id < 0) return Fail(args.log + ": --odometry-only, but the log has no odometry", 1);
+    run.trajectory = OdometryAtScans(log.value(), laser_id, odom_id);
+    run.summary = JsonLine().Int("scans", static_cast<std::int64_t>(run.trajectory.size())).Str("mode", "odometry_only").Finish();
+  } else {
+    slam::Slam2dParams params;
+    params.use_odometry = !args.no_odometry && odom_id >= 0;
+    params.loop_closure.enabled = !args.no_loop_closure;
+    run = RunSlam(log.value(), laser_id, odom_id, params, args.quiet);
+  }
+  const double slam_s = SecondsSince(slam_start);
+  if (Status s = WriteFileAtomic(args.out_dir + "/trajectory.tum", TumText(run.trajectory))) return Fail(s->message, 2);
+  if (!run.graph.vertices.empty()) {
+    const std::string g2o = slam::WritePoseGraph(run.graph, slam::GraphFormat::kG2o);
+    if (Status s = WriteFileAtomic(args.out_dir + "/graph.g2o", g2o)) return Fail(s->message, 2);
+  }
+  if (Status s = WriteFileAtomic(args.out_dir + "/summary.json", run.summary)) return Fail(s->message, 2);
+  const Clock::time_point grid_start = Clock::now();
+  if (!args.no_grid) {
+    if (Status s = WriteGrid(log.value(), laser_id, run.trajectory, args.out_dir)) return Fail(s->message, 2);
+  }
+  std::printf("adit map: %zu scans; load %.2f s, mapping %.2f s, grid %.2f s, total %.2f s wall\n",
+              run.trajectory.size(), load_s, slam_s, SecondsSince(grid_start), SecondsSince(start));
+  std::fputs(run.summary.c_str(), stdout);
+  return 0;
+}
+
+}  // namespace adit::cli

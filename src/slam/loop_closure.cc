@@ -1,0 +1,69 @@
+#include "slam/loop_closure.h"
+
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
+namespace adit::slam {
+
+ScanMatchParams DefaultLoopMatcherParams() {
+  ScanMatchParams params;
+  params.correlative_always = true;
+  params.correlative.window_xy_m = 1.5;
+  params.correlative.window_yaw_rad = 0.4;
+  params.correlative.points_max = 150;   // a local map has thousands of points
+  params.correspondence_m_max = 0.3;     // after the search ICP starts within half a cell
+  return params;
+}
+
+bool LoopClosureParams::IsValid(std::string* why) const {
+  auto fail = [why](const char* text) {
+    if (why != nullptr) *why = text;
+    return false;
+  };
+  if (!(search_radius_m > 0.0)) return fail("loop_closure.search_radius_m must be > 0");
+  if (index_gap_min < 1) return fail("loop_closure.index_gap_min must be >= 1");
+  if (candidates_max < 0 || candidates_max > 1000) return fail("loop_closure.candidates_max must be in 0..1000");
+  if (!(inlier_fraction_min >= 0.0 && inlier_fraction_min <= 1.0)) return fail("loop_closure.inlier_fraction_min must be in [0, 1]");
+  if (!(chi2_max > 0.0)) return fail("loop_closure.chi2_max must be > 0");
+  if (!(sigma_m > 0.0) || !(sigma_rad > 0.0)) return fail("loop_closure sigmas must be > 0");
+  return matcher.IsValid(why);
+}
+
+std::vector<LoopCandidate> FindLoopCandidates(const std::vector<Pose2>& T_map_anchor, std::int64_t new_map,
+                                              const LoopClosureParams& params) {
+  std::vector<LoopCandidate> candidates;
+  if (!params.enabled) return candidates;
+  const Pose2& anchor_new = T_map_anchor[new_map];
+  for (std::int64_t j = 0; j + params.index_gap_min <= new_map; ++j) {
+    const double distance_m = std::hypot(T_map_anchor[j].x_m - anchor_new.x_m, T_map_anchor[j].y_m - anchor_new.y_m);
+    if (distance_m <= params.search_radius_m) candidates.push_back({j, new_map, distance_m});
+  }
+  // Nearest first; ties by index, so the order is total.
+  std::sort(candidates.begin(), candidates.end(), [](const LoopCandidate& a, const LoopCandidate& b) {
+    return std::tie(a.distance_m, a.old_map) < std::tie(b.distance_m, b.old_map);
+  });
+  if (static_cast<std::int64_t>(candidates.size()) > params.candidates_max) candidates.resize(params.candidates_max);
+  return candidates;
+}
+
+LoopMatch MatchLocalMaps(const LocalMap& old_map, const LocalMap& new_map, const Pose2& T_old_new_guess,
+                         const LoopClosureParams& params) {
+  LoopMatch match;
+  const ScanMatchResult result = MatchScans(old_map.cloud_anchor, new_map.cloud_anchor, T_old_new_guess, params.matcher);
+  match.T_old_new = result.T_ref_scan;
+  match.inlier_fraction = result.inlier_fraction;
+  if (!result.ok()) {
+    match.reason = "match failed: " + result.failure;
+  } else if (result.inlier_fraction < params.inlier_fraction_min) {
+    match.reason = "too few inliers";
+  } else if (result.degenerate) {
+    // A corridor seen from both visits fits anywhere along its axis: no loop constraint.
+    match.reason = "degenerate";
+  } else {
+    match.accepted = true;
+  }
+  return match;
+}
+
+}  // namespace adit::slam

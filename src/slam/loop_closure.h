@@ -1,0 +1,75 @@
+// Loop closure between local maps (docs/slam2d.md, "Loop closure"): the simple, greedy form
+// of the data association of the Groundhog papers, not their lazy tree search.
+//   1. Candidates: earlier local maps whose optimised anchors lie within search_radius_m of
+//      the newest finished map's anchor, at least index_gap_min maps back (neighbours are
+//      already tied by consecutive edges), nearest first, at most candidates_max.
+//   2. Match: the newest map's points against the candidate's, from the graph's current
+//      relative pose, with a correlative search over a wide window first (drift since the
+//      last visit is larger than ICP's basin), then ICP (slam/scan_matcher.h).
+//   3. Inlier test: the match must be ok() and fit at least inlier_fraction_min of the
+//      newest map's points within the matcher's inlier distance.
+//   4. (In Slam2d) chi2 test: the edge is added, the graph re-optimised, and the edge kept
+//      only if its chi2 at the optimum is at most chi2_max; otherwise the graph is restored.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "base/pose2.h"
+#include "slam/local_map.h"
+#include "slam/scan_matcher.h"
+
+namespace adit::slam {
+
+// The loop matcher's defaults: always search first, over +-1.5 m and +-0.4 rad.
+ScanMatchParams DefaultLoopMatcherParams();
+
+struct LoopClosureParams {
+  bool enabled = true;                  // false: consecutive edges only
+  double search_radius_m = 10.0;        // anchors this close may overlap (maps are ~5 m long)
+  std::int64_t index_gap_min = 3;       // skip the last few maps: consecutive edges tie them
+  std::int64_t candidates_max = 3;      // matches tried per new local map: bounds the cost
+  double inlier_fraction_min = 0.6;     // step 3; a wrong corridor fits ~0.3-0.5
+  double chi2_max = 16.27;              // step 4: chi2(3 dof) at 99.9 %
+  double sigma_m = 0.05;                // loop edge: translation sigma per axis
+  double sigma_rad = 0.01;              // loop edge: yaw sigma
+  ScanMatchParams matcher = DefaultLoopMatcherParams();
+
+  template <class V>
+  void VisitFields(V& v) {
+    v.Field("enabled", enabled, "", "search for loop closures at each new local map");
+    v.Field("search_radius_m", search_radius_m, "m", "anchors closer than this are candidates");
+    v.Field("index_gap_min", index_gap_min, "", "fewest local maps between the two of a candidate");
+    v.Field("candidates_max", candidates_max, "", "candidates matched per new local map");
+    v.Field("inlier_fraction_min", inlier_fraction_min, "", "fewest fitting points of an accepted match");
+    v.Field("chi2_max", chi2_max, "", "largest chi2 of a loop edge at the re-optimised graph");
+    v.Field("sigma_m", sigma_m, "m", "translation sigma of a loop edge");
+    v.Field("sigma_rad", sigma_rad, "rad", "yaw sigma of a loop edge");
+    v.Group("matcher", matcher, "scan matcher used to align two local maps");
+  }
+  bool IsValid(std::string* why) const;
+};
+
+struct LoopCandidate {
+  std::int64_t old_map = 0;  // the earlier local map (reference)
+  std::int64_t new_map = 0;  // the newest finished local map
+  double distance_m = 0.0;   // between their current anchors
+};
+
+// Step 1. T_map_anchor holds every local map's current anchor, by index.
+std::vector<LoopCandidate> FindLoopCandidates(const std::vector<Pose2>& T_map_anchor, std::int64_t new_map,
+                                              const LoopClosureParams& params);
+
+struct LoopMatch {
+  bool accepted = false;
+  std::string reason;       // why not accepted (empty when accepted)
+  Pose2 T_old_new;          // the measured relative pose of the two anchors
+  double inlier_fraction = 0.0;
+};
+
+// Steps 2-3. T_old_new_guess from the current graph.
+LoopMatch MatchLocalMaps(const LocalMap& old_map, const LocalMap& new_map, const Pose2& T_old_new_guess,
+                         const LoopClosureParams& params);
+
+}  // namespace adit::slam

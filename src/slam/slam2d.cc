@@ -1,0 +1,248 @@
+#include "slam/slam2d.h"
+
+#include <cmath>
+#include <utility>
+
+#include "base/check.h"
+
+namespace adit::slam {
+namespace {
+
+GraphPose ToGraph(const Pose2& pose) { return {pose.x_m, pose.y_m, pose.yaw_rad}; }
+Pose2 FromGraph(const GraphPose& pose) { return {pose.x_m, pose.y_m, pose.yaw_rad}; }
+
+Matrix3 DiagonalInformation(double sigma_m, double sigma_rad) {
+  Matrix3 information = Matrix3::Zero();
+  information(0, 0) = 1.0 / (sigma_m * sigma_m);
+  information(1, 1) = 1.0 / (sigma_m * sigma_m);
+  information(2, 2) = 1.0 / (sigma_rad * sigma_rad);
+  return information;
+}
+
+// The points of a scan closer than range_m_max to the laser (far returns are sparse and,
+// in a local map, only add error to a map-to-map alignment).
+PointCloud2 NearPoints(const PointCloud2& cloud_base, const MountPose& T_base_sensor, double range_m_max) {
+  PointCloud2 near;
+  near.points_m.reserve(cloud_base.points_m.size());
+  const Eigen::Vector2d origin(T_base_sensor.x_m, T_base_sensor.y_m);
+  for (const Eigen::Vector2d& p : cloud_base.points_m) {
+    if ((p - origin).norm() <= range_m_max) near.points_m.push_back(p);
+  }
+  return near;
+}
+
+}  // namespace
+
+bool Slam2dParams::IsValid(std::string* why) const {
+  auto fail = [why](const char* text) {
+    if (why != nullptr) *why = text;
+    return false;
+  };
+  if (recent_scans < 1 || recent_scans > 100) return fail("slam2d.recent_scans must be in 1..100");
+  if (!(key_distance_m >= 0.0) || !(key_yaw_rad >= 0.0)) return fail("slam2d key thresholds must be >= 0");
+  if (!(local_map_distance_m > 0.0)) return fail("slam2d.local_map_distance_m must be > 0");
+  if (local_map_key_scans_max < 1) return fail("slam2d.local_map_key_scans_max must be >= 1");
+  if (!(local_map_voxel_m > 0.0)) return fail("slam2d.local_map_voxel_m must be > 0");
+  if (local_map_points_max < 20) return fail("slam2d.local_map_points_max must be >= 20");
+  if (!(local_map_range_m_max > 0.0)) return fail("slam2d.local_map_range_m_max must be > 0");
+  if (!(edge_sigma_m > 0.0) || !(edge_sigma_rad > 0.0) || !(edge_sigma_m_per_m >= 0.0) ||
+      !(edge_sigma_rad_per_m >= 0.0)) {
+    return fail("slam2d edge sigmas must be > 0 (per-metre parts >= 0)");
+  }
+  if (!matcher.IsValid(why)) return false;
+  if (!loop_closure.IsValid(why)) return false;
+  return optimizer.IsValid(why);
+}
+
+Slam2d::Slam2d(const Slam2dParams& params) : params_(params) {
+  std::string why;
+  ADIT_CHECK(params_.IsValid(&why));
+}
+
+void Slam2d::AddOdometry(TimeUs time_us, const Odometry& odometry) {
+  if (!params_.use_odometry) return;
+  odom_latest_ = Pose2{odometry.x_m, odometry.y_m, odometry.yaw_rad};
+}
+
+Pose2 Slam2d::GuessIncrement() const {
+  // Step 1: odometry when both ends are known, else constant velocity.
+  if (odom_latest_ && odom_at_previous_scan_) return Between(*odom_at_previous_scan_, *odom_latest_);
+  return increment_previous_;
+}
+
+Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountPose& T_base_sensor) {
+  ADIT_CHECK(scans_.empty() || time_us >= scans_.back().time_us);
+  Slam2dUpdate update;
+  const PointCloud2 cloud_base = ScanToPointCloud(scan, T_base_sensor);
+  ++stats_.scans;
+  Pose2 T_front_base;
+  if (!T_front_previous_) {
+    T_front_base = Pose2{};  // the first scan defines the map frame
+  } else {
+    const Pose2 increment_guess = GuessIncrement();
+    const Pose2 T_front_guess = *T_front_previous_ * increment_guess;
+    // Step 2: match against the recent key scans, in the newest key scan's frame.
+    const Pose2& T_front_key = key_scans_.back().T_front_base;
+    const ScanMatchResult match = MatchScans(reference_, cloud_base, Between(T_front_key, T_front_guess), params_.matcher);
+    if (match.ok()) {
+      T_front_base = T_front_key * match.T_ref_scan;
+      update.matched = true;
+      update.degenerate = match.degenerate;
+      ++stats_.matched;
+      stats_.degenerate += match.degenerate ? 1 : 0;
+    } else {
+      T_front_base = T_front_guess;
+      update.odometry_fallback = true;
+      ++stats_.fallbacks;
+    }
+    increment_previous_ = Between(*T_front_previous_, T_front_base);
+    maps_.back().distance_m += std::hypot(increment_previous_.x_m, increment_previous_.y_m);
+  }
+  T_front_previous_ = T_front_base;
+  odom_at_previous_scan_ = odom_latest_;
+
+  // Step 4: a new local map when the current one is long enough (or at the first scan).
+  if (maps_.empty() || maps_.back().distance_m >= params_.local_map_distance_m ||
+      maps_.back().key_scans >= params_.local_map_key_scans_max) {
+    const PointCloud2 near = NearPoints(cloud_base, T_base_sensor, params_.local_map_range_m_max);
+    if (!maps_.empty()) AppendTransformed(near, Between(maps_.back().T_front_anchor, T_front_base), &maps_.back().cloud_anchor);
+    StartLocalMap(time_us, T_front_base);
+    update.new_local_map = true;
+    if (maps_.size() >= 2) {
+      update.loop_closures = CloseLoops(time_us, static_cast<std::int64_t>(maps_.size()) - 2, &update.optimized);
+    }
+  }
+  // Step 3: key scans feed both the matching reference and the local map.
+  if (key_scans_.empty() || IsKeyScan(T_front_base) || update.new_local_map) {
+    AddKeyScan(T_front_base, cloud_base);
+    LocalMap& map = maps_.back();
+    const PointCloud2 near = NearPoints(cloud_base, T_base_sensor, params_.local_map_range_m_max);
+    AppendTransformed(near, Between(map.T_front_anchor, T_front_base), &map.cloud_anchor);
+    ++map.key_scans;
+  }
+  const LocalMap& map = maps_.back();
+  scans_.push_back({time_us, map.index, Between(map.T_front_anchor, T_front_base)});
+  update.T_map_base = AnchorPose(map.index) * scans_.back().T_anchor_base;
+  return update;
+}
+
+bool Slam2d::IsKeyScan(const Pose2& T_front_base) const {
+  const Pose2 moved = Between(key_scans_.back().T_front_base, T_front_base);
+  return std::hypot(moved.x_m, moved.y_m) >= params_.key_distance_m || std::abs(moved.yaw_rad) >= params_.key_yaw_rad;
+}
+
+void Slam2d::AddKeyScan(const Pose2& T_front_base, const PointCloud2& cloud_base) {
+  key_scans_.push_back({T_front_base, cloud_base});
+  while (static_cast<std::int64_t>(key_scans_.size()) > params_.recent_scans) key_scans_.pop_front();
+  RebuildReference();
+}
+
+void Slam2d::RebuildReference() {
+  reference_.points_m.clear();
+  const Pose2& T_front_newest = key_scans_.back().T_front_base;
+  for (const KeyScan& key : key_scans_) AppendTransformed(key.cloud_base, Between(T_front_newest, key.T_front_base), &reference_);
+}
+
+void Slam2d::StartLocalMap(TimeUs time_us, const Pose2& T_front_base) {
+  LocalMap map;
+  map.index = static_cast<std::int64_t>(maps_.size());
+  map.start_time_us = time_us;
+  map.T_front_anchor = T_front_base;
+  GraphVertex vertex;
+  vertex.id = map.index;
+  if (maps_.empty()) {
+    vertex.T_world_vertex = ToGraph(T_front_base);
+  } else {
+    FinishLocalMap(&maps_.back());
+    GraphEdge edge = ConsecutiveEdge(maps_.back(), map);
+    vertex.T_world_vertex = ToGraph(AnchorPose(maps_.back().index) * FromGraph(edge.T_a_b));
+    graph_.edges.push_back(edge);
+  }
+  graph_.vertices.push_back(vertex);
+  maps_.push_back(std::move(map));
+  ++stats_.local_maps;
+}
+
+void Slam2d::FinishLocalMap(LocalMap* map) const {
+  map->cloud_anchor = VoxelDownsample(map->cloud_anchor, params_.local_map_voxel_m, params_.local_map_points_max);
+  map->finished = true;
+}
+
+GraphEdge Slam2d::ConsecutiveEdge(const LocalMap& from, const LocalMap& to) const {
+  // The front end's relative pose of the two anchors; its uncertainty grows with the path
+  // between them (scan-matching drift is roughly proportional to distance).
+  GraphEdge edge;
+  edge.from = from.index;
+  edge.to = to.index;
+  edge.T_a_b = ToGraph(Between(from.T_front_anchor, to.T_front_anchor));
+  const double sigma_m = params_.edge_sigma_m + params_.edge_sigma_m_per_m * from.distance_m;
+  const double sigma_rad = params_.edge_sigma_rad + params_.edge_sigma_rad_per_m * from.distance_m;
+  edge.information = DiagonalInformation(sigma_m, sigma_rad);
+  return edge;
+}
+
+Pose2 Slam2d::AnchorPose(std::int64_t map) const { return FromGraph(graph_.vertices[map].T_world_vertex); }
+
+std::int64_t Slam2d::CloseLoops(TimeUs time_us, std::int64_t new_map, bool* optimized) {
+  std::vector<Pose2> anchors;
+  anchors.reserve(graph_.vertices.size());
+  for (const GraphVertex& v : graph_.vertices) anchors.push_back(FromGraph(v.T_world_vertex));
+  std::int64_t accepted = 0;
+  for (const LoopCandidate& candidate : FindLoopCandidates(anchors, new_map, params_.loop_closure)) {
+    ++stats_.loop_candidates;
+    // Each candidate is judged against the graph as already corrected by earlier ones.
+    const Pose2 guess = Between(AnchorPose(candidate.old_map), AnchorPose(candidate.new_map));
+    const LoopMatch match = MatchLocalMaps(maps_[candidate.old_map], maps_[new_map], guess, params_.loop_closure);
+    LoopClosureEvent event{time_us, candidate.old_map, new_map, match.inlier_fraction, 0.0, false, match.reason};
+    if (match.accepted) {
+      GraphEdge edge;
+      edge.from = candidate.old_map;
+      edge.to = new_map;
+      edge.T_a_b = ToGraph(match.T_old_new);
+      edge.information = DiagonalInformation(params_.loop_closure.sigma_m, params_.loop_closure.sigma_rad);
+      *optimized = true;
+      if (TryLoopEdge(edge, &event)) ++accepted;
+    }
+    loop_events_.push_back(event);
+  }
+  return accepted;
+}
+
+bool Slam2d::TryLoopEdge(const GraphEdge& edge, LoopClosureEvent* event) {
+  // Step 5 / loop_closure.h step 4: add, re-optimise, keep only if the edge agrees with the
+  // rest of the graph at the optimum.
+  PoseGraph trial = graph_;
+  trial.edges.push_back(edge);
+  ++stats_.optimizations;
+  Outcome<OptimizeResult> result = OptimizePoseGraph(trial, params_.optimizer);
+  if (!result.ok()) {
+    event->reason = "optimisation failed: " + result.error().message;
+    return false;
+  }
+  const PoseGraph& optimum = result.value().graph;
+  event->chi2 = EdgeChi2(optimum, optimum.edges.back());
+  if (event->chi2 > params_.loop_closure.chi2_max) {
+    event->reason = "chi2 above chi2_max at the optimum";
+    return false;
+  }
+  graph_ = optimum;
+  event->accepted = true;
+  ++stats_.loop_closures;
+  return true;
+}
+
+Pose2 Slam2d::T_map_base() const {
+  if (scans_.empty()) return Pose2{};
+  return AnchorPose(scans_.back().map) * scans_.back().T_anchor_base;
+}
+
+std::vector<StampedPose> Slam2d::Trajectory() const {
+  std::vector<StampedPose> trajectory;
+  trajectory.reserve(scans_.size());
+  for (const ScanRecord& record : scans_) {
+    trajectory.push_back({record.time_us, AnchorPose(record.map) * record.T_anchor_base});
+  }
+  return trajectory;
+}
+
+}  // namespace adit::slam

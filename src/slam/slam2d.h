@@ -1,0 +1,175 @@
+// 2-D SLAM from a horizontal laser and (optionally) wheel odometry: scan-to-recent-scans
+// matching, local maps every local_map_distance_m of motion as the vertices of a pose graph,
+// loop closure between local maps, and pose graph optimisation at fixed points. A pure class:
+// no clock, file, thread or randomness; every loop bounded by its params; the same calls give
+// the same numbers. docs/slam2d.md has the model; the sources are the Groundhog papers
+// (Thrun et al., ICRA 2003, sec. II-A: scan matching against recent scans; local maps and
+// consistency constraints between them, solved as a Gaussian pose graph, eq. (1)-(2)).
+//
+// Per scan (AddScan):
+//   1. Guess: the odometry increment since the previous scan; without odometry, the
+//      previous scan's increment (constant velocity).
+//   2. Match the scan against the last recent_scans key scans stacked in the newest key
+//      scan's frame. A failed match falls back on the guess and is flagged.
+//   3. Key scan: when the scan moved key_distance_m or turned key_yaw_rad from the last key
+//      scan it joins the recent scans and the current local map's points.
+//   4. Local map: when the current map spans local_map_distance_m of path (or holds
+//      local_map_key_scans_max key scans), the scan anchors a new one; a vertex and a
+//      consecutive edge join the graph.
+//   5. Loop closure for the map just finished (slam/loop_closure.h); each accepted closure
+//      re-optimises the graph (Levenberg-Marquardt, CHOLMOD), never in the background.
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "base/frame.h"
+#include "base/pose2.h"
+#include "base/time.h"
+#include "io/map_writers.h"
+#include "slam/local_map.h"
+#include "slam/loop_closure.h"
+#include "slam/pose_graph.h"
+#include "slam/pose_graph_optimizer.h"
+#include "slam/scan_matcher.h"
+
+namespace adit::slam {
+
+struct Slam2dParams {
+  bool use_odometry = true;                // false: ignore AddOdometry (must work without)
+  std::int64_t recent_scans = 5;           // key scans stacked as the matching reference
+  double key_distance_m = 0.1;             // motion that makes a new key scan...
+  double key_yaw_rad = 0.05;               // ...or this rotation (~3 degrees)
+  double local_map_distance_m = 5.0;       // path length of one local map (issue: 5 m)
+  std::int64_t local_map_key_scans_max = 200;  // bounds a map's points when turning on the spot
+  double local_map_voxel_m = 0.05;         // thinning of a finished map's points
+  std::int64_t local_map_points_max = 4000;   // points kept per local map: memory per km bounded
+  double local_map_range_m_max = 30.0;     // farther returns are too sparse to align maps
+  double edge_sigma_m = 0.02;              // consecutive edge: translation sigma at 0 m ...
+  double edge_sigma_m_per_m = 0.01;        // ... growing 1 % of the map's path length
+  double edge_sigma_rad = 0.005;           // consecutive edge: yaw sigma at 0 m ...
+  double edge_sigma_rad_per_m = 0.002;     // ... growing with path length
+  ScanMatchParams matcher;                 // scan-to-recent-scans matching
+  LoopClosureParams loop_closure;
+  OptimizerParams optimizer;
+
+  template <class V>
+  void VisitFields(V& v) {
+    v.Field("use_odometry", use_odometry, "", "use wheel odometry as the matching guess");
+    v.Field("recent_scans", recent_scans, "", "key scans stacked as the matching reference");
+    v.Field("key_distance_m", key_distance_m, "m", "motion from the last key scan that makes a key scan");
+    v.Field("key_yaw_rad", key_yaw_rad, "rad", "rotation from the last key scan that makes a key scan");
+    v.Field("local_map_distance_m", local_map_distance_m, "m", "path length of one local map");
+    v.Field("local_map_key_scans_max", local_map_key_scans_max, "", "key scans per local map at most");
+    v.Field("local_map_voxel_m", local_map_voxel_m, "m", "voxel thinning a finished local map");
+    v.Field("local_map_points_max", local_map_points_max, "", "points kept per local map");
+    v.Field("local_map_range_m_max", local_map_range_m_max, "m", "farthest return kept in a local map");
+    v.Field("edge_sigma_m", edge_sigma_m, "m", "consecutive edge translation sigma, constant part");
+    v.Field("edge_sigma_m_per_m", edge_sigma_m_per_m, "m/m", "consecutive edge translation sigma per metre");
+    v.Field("edge_sigma_rad", edge_sigma_rad, "rad", "consecutive edge yaw sigma, constant part");
+    v.Field("edge_sigma_rad_per_m", edge_sigma_rad_per_m, "rad/m", "consecutive edge yaw sigma per metre");
+    v.Group("matcher", matcher, "scan-to-recent-scans matcher (slam/scan_matcher.h)");
+    v.Group("loop_closure", loop_closure, "loop closure between local maps (slam/loop_closure.h)");
+    v.Group("optimizer", optimizer, "pose graph optimiser (slam/pose_graph_optimizer.h)");
+  }
+  bool IsValid(std::string* why) const;
+};
+
+// What one AddScan did.
+struct Slam2dUpdate {
+  Pose2 T_map_base;                 // the scan's pose, corrected by the graph as it stands
+  bool matched = false;             // the scan matcher's result was used
+  bool odometry_fallback = false;   // matching failed: the guess (odometry or velocity) was used
+  bool degenerate = false;          // the match left a direction unconstrained
+  bool new_local_map = false;       // this scan anchors a new local map
+  std::int64_t loop_closures = 0;   // loop edges accepted at this scan
+  bool optimized = false;           // the graph was re-optimised at this scan
+};
+
+struct LoopClosureEvent {
+  TimeUs time_us = 0;
+  std::int64_t old_map = 0;
+  std::int64_t new_map = 0;
+  double inlier_fraction = 0.0;
+  double chi2 = 0.0;        // the edge's chi2 at the re-optimised graph
+  bool accepted = false;
+  std::string reason;       // why rejected
+};
+
+struct Slam2dStats {
+  std::int64_t scans = 0;
+  std::int64_t matched = 0;
+  std::int64_t fallbacks = 0;
+  std::int64_t degenerate = 0;
+  std::int64_t local_maps = 0;
+  std::int64_t loop_candidates = 0;
+  std::int64_t loop_closures = 0;
+  std::int64_t optimizations = 0;
+};
+
+class Slam2d {
+ public:
+  explicit Slam2d(const Slam2dParams& params);  // params must be valid (checked)
+
+  // Wheel odometry T_odom_base; only differences matter. Times must not decrease.
+  void AddOdometry(TimeUs time_us, const Odometry& odometry);
+
+  // One horizontal laser scan with its mount. Times must not decrease.
+  Slam2dUpdate AddScan(TimeUs time_us, const LaserScan& scan, const MountPose& T_base_sensor);
+
+  // The latest pose T_map_base (identity before the first scan).
+  Pose2 T_map_base() const;
+
+  // Every scan's time and pose = optimised anchor of its local map * its pose in the anchor.
+  std::vector<StampedPose> Trajectory() const;
+
+  // The graph of local maps (vertex i = local map i, ids 0..n-1), at the latest optimum.
+  const PoseGraph& graph() const { return graph_; }
+  const std::vector<LocalMap>& local_maps() const { return maps_; }
+  const std::vector<LoopClosureEvent>& loop_closure_events() const { return loop_events_; }
+  const Slam2dStats& stats() const { return stats_; }
+  const Slam2dParams& params() const { return params_; }
+
+ private:
+  struct KeyScan {
+    Pose2 T_front_base;
+    PointCloud2 cloud_base;
+  };
+  struct ScanRecord {
+    TimeUs time_us = 0;
+    std::int64_t map = 0;
+    Pose2 T_anchor_base;
+  };
+
+  Pose2 GuessIncrement() const;
+  void RebuildReference();
+  bool IsKeyScan(const Pose2& T_front_base) const;
+  void AddKeyScan(const Pose2& T_front_base, const PointCloud2& cloud_base);
+  void StartLocalMap(TimeUs time_us, const Pose2& T_front_base);
+  void FinishLocalMap(LocalMap* map) const;
+  std::int64_t CloseLoops(TimeUs time_us, std::int64_t new_map, bool* optimized);
+  bool TryLoopEdge(const GraphEdge& edge, LoopClosureEvent* event);
+  GraphEdge ConsecutiveEdge(const LocalMap& from, const LocalMap& to) const;
+  Pose2 AnchorPose(std::int64_t map) const;
+
+  Slam2dParams params_;
+  // Odometry: the latest reading, and the one in force at the previous scan.
+  std::optional<Pose2> odom_latest_;
+  std::optional<Pose2> odom_at_previous_scan_;
+  // Front end (scan matching), in its own uncorrected frame.
+  std::optional<Pose2> T_front_previous_;
+  Pose2 increment_previous_;       // T_prev_scan, for the constant-velocity guess
+  std::deque<KeyScan> key_scans_;  // newest at the back, at most recent_scans
+  PointCloud2 reference_;          // key scans in the newest key scan's frame
+  // Back end.
+  std::vector<LocalMap> maps_;
+  PoseGraph graph_;
+  std::vector<ScanRecord> scans_;
+  std::vector<LoopClosureEvent> loop_events_;
+  Slam2dStats stats_;
+};
+
+}  // namespace adit::slam
