@@ -70,6 +70,15 @@ class TextSink {
   std::string buffer_;
 };
 
+// mkdir -p: certify nests runs in folders of their own.
+Status MakeDirectories(const std::string& dir) {
+  for (std::size_t slash = dir.find('/', 1); ; slash = dir.find('/', slash + 1)) {
+    const std::string part = dir.substr(0, slash);
+    if (::mkdir(part.c_str(), 0755) != 0 && errno != EEXIST) return Error{part + ": cannot create: " + std::strerror(errno)};
+    if (slash == std::string::npos) return std::nullopt;
+  }
+}
+
 // Frames waiting for release, ordered by (time, sensor id, kind, sequence): ticks and
 // operator commands have sensor id -1, an operator command before a tick.
 using HoldKey = std::tuple<TimeUs, int, int, std::int64_t>;
@@ -172,9 +181,7 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, const sim::World& world, const 
 
 Status ClosedLoop::Open() {
   const std::string& dir = options_.out_dir;
-  if (::mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST) {
-    return Error{dir + ": cannot create: " + std::strerror(errno)};
-  }
+  if (Status st = MakeDirectories(dir)) return st;
   Outcome<std::unique_ptr<FrameLogWriter>> log = FrameLogWriter::Create(dir + "/" + kFramesFile, sensors_);
   if (!log.ok()) return log.error();
   log_ = std::move(log).value();
