@@ -46,7 +46,7 @@ StepOutput Core::Step(const Frame& frame) {
   out.state = supervisor_.state;
 
   // 4-5. The state's behaviour, then the limits and the reflex.
-  Command command = Limit(Behave(out.state, &out), &out);
+  Command command = Limit(Behave(out.state), &out);
   command.tilt_scan_request = decision.tilt_scan_request;
   out.command = command;
 
@@ -75,7 +75,7 @@ void Core::Route(const Frame& frame, Observation* obs) {
   }
 }
 
-Command Core::Behave(MissionState state, StepOutput* out) {
+Command Core::Behave(MissionState state) {
   const std::optional<Pose2> pose = odometry_.T_odom_base();
   if (state == MissionState::kExplore) {
     if (pose) route_.Observe(*pose, params_.route);

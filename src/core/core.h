@@ -39,7 +39,7 @@ class Core {
 
  private:
   void Route(const Frame& frame, Observation* obs);
-  Command Behave(MissionState state, StepOutput* out);
+  Command Behave(MissionState state);
   Command Limit(const Command& desired, StepOutput* out);
 
   CoreParams params_;
