@@ -15,7 +15,7 @@ add_executable(adit
 target_link_libraries(adit PRIVATE adit_core adit_import adit_io adit_slam CLI11::CLI11)
 # `adit run` and `adit certify` need the closed loop (src/run), once the top level adds it.
 if(TARGET adit_run)
-  target_sources(adit PRIVATE run_command.cc)
+  target_sources(adit PRIVATE certify_command.cc run_command.cc)
   target_link_libraries(adit PRIVATE adit_run)
   target_compile_definitions(adit PRIVATE ADIT_HAVE_RUN)
 endif()

@@ -72,6 +72,14 @@ int main(int argc, char** argv) {
   run->add_option("--seed", run_args.seed, "random seed (default: the scenario's)");
   run->add_option("--out", run_args.out_dir, "output folder (created)")->required();
   run->add_flag("--quiet", run_args.quiet, "no progress on stderr");
+
+  CertifyArgs certify_args;
+  CLI::App* certify = app.add_subcommand("certify", "run every scenario of a catalogue over N seeds; writes DIR/report.md and DIR/report.json by requirement");
+  certify->add_option("CATALOGUE", certify_args.catalogue, "folder of scenario files")->required();
+  certify->add_option("--seeds", certify_args.seeds, "seeds 1..N per scenario")->capture_default_str()->check(CLI::Range(1, 1000));
+  certify->add_option("--out", certify_args.out_dir, "output folder (created)")->required();
+  certify->add_option("--requirements", certify_args.requirements, "the numbered requirements (REQ-n: statement)")->capture_default_str();
+  certify->add_flag("--quiet", certify_args.quiet, "no progress on stderr");
 #endif
 
   CLI11_PARSE(app, argc, argv);
@@ -84,6 +92,7 @@ int main(int argc, char** argv) {
   if (*optimize) return RunOptimize(optimize_args);
 #ifdef ADIT_HAVE_RUN
   if (*run) return RunRun(run_args);
+  if (*certify) return RunCertify(certify_args);
 #endif
   if (*map) return RunMap(map_args);
   if (*relations) return RunEvalRelations(eval_args);

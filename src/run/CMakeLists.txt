@@ -2,6 +2,7 @@
 # expectations and certification. The only module that links both sim/ and core/; sim never
 # sees the estimate (ARCHITECTURE.md §3).
 add_library(adit_run STATIC
+  certify.cc
   expectations.cc
   route_driver.cc
   runner.cc
