@@ -5,6 +5,7 @@
 //   DIR/graph.g2o        the optimised graph of local maps
 //   DIR/map.pgm, map.yaml, map.png   the occupancy grid (ROS map_server form) and a picture
 //   DIR/summary.json     counts (scans, fallbacks, local maps, loop closures)
+//   DIR/loop_closures.jsonl  every loop-closure candidate matched: accepted, or why not
 // and prints its wall time to stdout; progress goes to stderr. Frames are fed in log order,
 // exactly as Core::Step will feed them. --odometry-only writes the raw odometry nearest each
 // scan's stamp instead of SLAM (the evaluator's reference check).
@@ -110,6 +111,7 @@ struct MapRun {
   std::vector<StampedPose> trajectory;
   slam::PoseGraph graph;
   std::string summary;
+  std::string loop_closures;  // one JSON line per candidate matched
 };
 
 // Feeds every frame to Slam2d in log order, with progress every 10 % on stderr.
@@ -134,7 +136,18 @@ MapRun RunSlam(const LoadedLog& log, int laser_id, int odom_id, const slam::Slam
     }
   }
   const slam::Slam2dStats& st = slam.stats();
-  MapRun run{slam.Trajectory(), slam.graph(), ""};
+  MapRun run{slam.Trajectory(), slam.graph(), "", ""};
+  for (const slam::LoopClosureEvent& e : slam.loop_closure_events()) {
+    run.loop_closures += JsonLine()
+                             .Int("t_us", e.time_us)
+                             .Int("old_map", e.old_map)
+                             .Int("new_map", e.new_map)
+                             .Num("inlier_fraction", e.inlier_fraction)
+                             .Num("chi2", e.chi2)
+                             .Bool("accepted", e.accepted)
+                             .Str("reason", e.reason)
+                             .Finish();
+  }
   run.summary = JsonLine()
                     .Int("scans", st.scans)
                     .Int("matched", st.matched)
@@ -205,6 +218,7 @@ int RunMap(const MapArgs& args) {
     if (Status s = WriteFileAtomic(args.out_dir + "/graph.g2o", g2o)) return Fail(s->message, 2);
   }
   if (Status s = WriteFileAtomic(args.out_dir + "/summary.json", run.summary)) return Fail(s->message, 2);
+  if (Status s = WriteFileAtomic(args.out_dir + "/loop_closures.jsonl", run.loop_closures)) return Fail(s->message, 2);
   const Clock::time_point grid_start = Clock::now();
   if (!args.no_grid) {
     if (Status s = WriteGrid(log.value(), laser_id, run.trajectory, args.out_dir)) return Fail(s->message, 2);

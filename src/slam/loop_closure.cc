@@ -9,7 +9,7 @@ namespace adit::slam {
 ScanMatchParams DefaultLoopMatcherParams() {
   ScanMatchParams params;
   params.correlative_always = true;
-  params.correlative.window_xy_m = 1.5;
+  params.correlative.window_xy_m = 2.5;
   params.correlative.window_yaw_rad = 0.4;
   params.correlative.points_max = 150;   // a local map has thousands of points
   params.correspondence_m_max = 0.3;     // after the search ICP starts within half a cell
@@ -27,6 +27,7 @@ bool LoopClosureParams::IsValid(std::string* why) const {
   if (!(inlier_fraction_min >= 0.0 && inlier_fraction_min <= 1.0)) return fail("loop_closure.inlier_fraction_min must be in [0, 1]");
   if (!(chi2_max > 0.0)) return fail("loop_closure.chi2_max must be > 0");
   if (!(sigma_m > 0.0) || !(sigma_rad > 0.0)) return fail("loop_closure sigmas must be > 0");
+  if (neighbor_maps < 0 || neighbor_maps > 10) return fail("loop_closure.neighbor_maps must be in 0..10");
   return matcher.IsValid(why);
 }
 
@@ -47,10 +48,10 @@ std::vector<LoopCandidate> FindLoopCandidates(const std::vector<Pose2>& T_map_an
   return candidates;
 }
 
-LoopMatch MatchLocalMaps(const LocalMap& old_map, const LocalMap& new_map, const Pose2& T_old_new_guess,
+LoopMatch MatchLocalMaps(const PointCloud2& reference_old, const LocalMap& new_map, const Pose2& T_old_new_guess,
                          const LoopClosureParams& params) {
   LoopMatch match;
-  const ScanMatchResult result = MatchScans(old_map.cloud_anchor, new_map.cloud_anchor, T_old_new_guess, params.matcher);
+  const ScanMatchResult result = MatchScans(reference_old, new_map.cloud_anchor, T_old_new_guess, params.matcher);
   match.T_old_new = result.T_ref_scan;
   match.inlier_fraction = result.inlier_fraction;
   if (!result.ok()) {

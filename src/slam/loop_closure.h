@@ -3,8 +3,10 @@
 //   1. Candidates: earlier local maps whose optimised anchors lie within search_radius_m of
 //      the newest finished map's anchor, at least index_gap_min maps back (neighbours are
 //      already tied by consecutive edges), nearest first, at most candidates_max.
-//   2. Match: the newest map's points against the candidate's, from the graph's current
-//      relative pose, with a correlative search over a wide window first (drift since the
+//   2. Match: the newest map's points against the candidate's and its neighbours' (maps
+//      old - neighbor_maps .. old + neighbor_maps, placed in the candidate's anchor frame by
+//      the graph: more overlap than one 5 m piece gives), from the graph's current relative
+//      pose, with a correlative search over a wide window first (drift since the
 //      last visit is larger than ICP's basin), then ICP (slam/scan_matcher.h).
 //   3. Inlier test: the match must be ok() and fit at least inlier_fraction_min of the
 //      newest map's points within the matcher's inlier distance.
@@ -34,6 +36,7 @@ struct LoopClosureParams {
   double chi2_max = 16.27;              // step 4: chi2(3 dof) at 99.9 %
   double sigma_m = 0.05;                // loop edge: translation sigma per axis
   double sigma_rad = 0.01;              // loop edge: yaw sigma
+  std::int64_t neighbor_maps = 1;       // step 2: maps either side of the candidate in its reference
   ScanMatchParams matcher = DefaultLoopMatcherParams();
 
   template <class V>
@@ -46,6 +49,7 @@ struct LoopClosureParams {
     v.Field("chi2_max", chi2_max, "", "largest chi2 of a loop edge at the re-optimised graph");
     v.Field("sigma_m", sigma_m, "m", "translation sigma of a loop edge");
     v.Field("sigma_rad", sigma_rad, "rad", "yaw sigma of a loop edge");
+    v.Field("neighbor_maps", neighbor_maps, "", "maps either side of a candidate joined to its reference");
     v.Group("matcher", matcher, "scan matcher used to align two local maps");
   }
   bool IsValid(std::string* why) const;
@@ -68,8 +72,9 @@ struct LoopMatch {
   double inlier_fraction = 0.0;
 };
 
-// Steps 2-3. T_old_new_guess from the current graph.
-LoopMatch MatchLocalMaps(const LocalMap& old_map, const LocalMap& new_map, const Pose2& T_old_new_guess,
+// Steps 2-3. `reference_old` holds the candidate's (and its neighbours') points in the
+// candidate's anchor frame; T_old_new_guess comes from the current graph.
+LoopMatch MatchLocalMaps(const PointCloud2& reference_old, const LocalMap& new_map, const Pose2& T_old_new_guess,
                          const LoopClosureParams& params);
 
 }  // namespace adit::slam

@@ -1,5 +1,6 @@
 #include "slam/slam2d.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -192,7 +193,7 @@ std::int64_t Slam2d::CloseLoops(TimeUs time_us, std::int64_t new_map, bool* opti
     ++stats_.loop_candidates;
     // Each candidate is judged against the graph as already corrected by earlier ones.
     const Pose2 guess = Between(AnchorPose(candidate.old_map), AnchorPose(candidate.new_map));
-    const LoopMatch match = MatchLocalMaps(maps_[candidate.old_map], maps_[new_map], guess, params_.loop_closure);
+    const LoopMatch match = MatchLocalMaps(LoopReference(candidate.old_map, new_map), maps_[new_map], guess, params_.loop_closure);
     LoopClosureEvent event{time_us, candidate.old_map, new_map, match.inlier_fraction, 0.0, false, match.reason};
     if (match.accepted) {
       GraphEdge edge;
@@ -206,6 +207,18 @@ std::int64_t Slam2d::CloseLoops(TimeUs time_us, std::int64_t new_map, bool* opti
     loop_events_.push_back(event);
   }
   return accepted;
+}
+
+PointCloud2 Slam2d::LoopReference(std::int64_t old_map, std::int64_t new_map) const {
+  // Neighbours that are finished and older than the new map's own recent past.
+  const std::int64_t first = std::max<std::int64_t>(0, old_map - params_.loop_closure.neighbor_maps);
+  const std::int64_t last = std::min(old_map + params_.loop_closure.neighbor_maps,
+                                     new_map - params_.loop_closure.index_gap_min);
+  PointCloud2 reference;
+  for (std::int64_t j = first; j <= std::max(last, old_map); ++j) {
+    AppendTransformed(maps_[j].cloud_anchor, Between(AnchorPose(old_map), AnchorPose(j)), &reference);
+  }
+  return reference;
 }
 
 bool Slam2d::TryLoopEdge(const GraphEdge& edge, LoopClosureEvent* event) {

@@ -151,6 +151,7 @@ class Slam2d {
   void StartLocalMap(TimeUs time_us, const Pose2& T_front_base);
   void FinishLocalMap(LocalMap* map) const;
   std::int64_t CloseLoops(TimeUs time_us, std::int64_t new_map, bool* optimized);
+  PointCloud2 LoopReference(std::int64_t old_map, std::int64_t new_map) const;
   bool TryLoopEdge(const GraphEdge& edge, LoopClosureEvent* event);
   GraphEdge ConsecutiveEdge(const LocalMap& from, const LocalMap& to) const;
   Pose2 AnchorPose(std::int64_t map) const;

@@ -1,0 +1,187 @@
+// Tests of slam/slam2d.h on a synthetic loop: a rectangular ring corridor (21 m x 15 m, 4 m
+// wide, pillars on the walls so places differ) driven once around and 8 m on, with exact
+// ray-cast scans (tests/slam/scan_test_worlds.h) plus +-1 cm deterministic range noise, and
+// wheel odometry that over-reads distance by 3 % and turns 0.03 rad per metre too far. The
+// truth is known, so the tests check: the trajectory is recovered with and without
+// odometry; local maps come every 5 m; a loop closure is found on the return to the start
+// and lowers the error; one pose per scan at its own time; two runs give the same bytes;
+// the occupancy grid marks walls occupied and the corridor free.
+#include "slam/slam2d.h"
+
+#include <cmath>
+
+#include <catch2/catch.hpp>
+
+#include "scan_test_worlds.h"
+#include "slam/occupancy_grid.h"
+
+namespace adit::slam {
+namespace {
+
+using adit::testing::AddBox;
+using adit::testing::CastScan;
+using adit::testing::World;
+
+World RingWorld() {
+  World world;
+  AddBox(-10.5, -7.0, 10.5, 8.0, &world);  // outer wall
+  AddBox(-6.5, -3.0, 6.5, 4.0, &world);    // the block the corridor runs around
+  // Pillars at irregular places, so that one stretch of corridor is not like another.
+  AddBox(-4.0, -7.0, -3.4, -6.4, &world);
+  AddBox(1.0, -3.6, 1.8, -3.0, &world);
+  AddBox(4.5, -7.0, 5.5, -6.5, &world);
+  AddBox(10.0, -1.0, 10.5, 0.5, &world);
+  AddBox(6.5, 2.0, 7.2, 2.4, &world);
+  AddBox(2.0, 7.3, 3.5, 8.0, &world);
+  AddBox(-3.0, 4.0, -2.5, 4.9, &world);
+  AddBox(-10.5, 1.0, -9.6, 1.6, &world);
+  AddBox(-7.2, -2.0, -6.5, -1.0, &world);
+  return world;
+}
+
+// The true path in 0.1 m steps: around the ring (straights and 1 m radius turns), then 8 m on.
+std::vector<Pose2> TruePath() {
+  std::vector<Pose2> path{{-7.5, -5.0, 0.0}};
+  auto straight = [&](double length_m) {
+    for (int i = 0; i < static_cast<int>(std::lround(length_m / 0.1)); ++i) path.push_back(path.back() * Pose2{0.1, 0.0, 0.0});
+  };
+  auto turn_left = [&] {
+    const int steps = 16;  // 90 degrees on a 1 m radius: 1.57 m
+    const double dyaw = (adit::testing::kPi / 2.0) / steps;
+    const double chord = 2.0 * std::sin(dyaw / 2.0);
+    for (int i = 0; i < steps; ++i) path.push_back(path.back() * Pose2{chord * std::cos(dyaw / 2.0), chord * std::sin(dyaw / 2.0), dyaw});
+  };
+  for (double length_m : {15.0, 9.0, 15.0, 9.0}) {
+    straight(length_m);
+    turn_left();
+  }
+  straight(8.0);
+  return path;
+}
+
+// Deterministic noise in [-1, 1) cm from the beam and scan index (a hash, not a generator:
+// tests must not depend on a library's random numbers).
+float Noise(int scan_index, int beam) {
+  const std::uint32_t h = static_cast<std::uint32_t>(scan_index) * 2654435761u ^ static_cast<std::uint32_t>(beam) * 40503u;
+  return (static_cast<float>((h >> 8) % 2000) / 1000.0f - 1.0f) * 0.01f;
+}
+
+struct Run {
+  std::vector<StampedPose> trajectory;
+  Slam2dStats stats;
+  std::int64_t graph_vertices = 0;
+};
+
+Run RunRing(bool use_odometry, bool loop_closure) {
+  const World world = RingWorld();
+  const std::vector<Pose2> path = TruePath();
+  Slam2dParams params;
+  params.use_odometry = use_odometry;
+  params.loop_closure.enabled = loop_closure;
+  Slam2d slam(params);
+  Pose2 odometry;  // drifting: 3 % long, 0.03 rad/m of extra turn
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const TimeUs time_us = 1'000'000 + static_cast<TimeUs>(i) * 200'000;  // 5 Hz, 0.5 m/s
+    if (i > 0) {
+      const Pose2 step = Between(path[i - 1], path[i]);
+      odometry = odometry * Pose2{1.03 * step.x_m, 1.03 * step.y_m, step.yaw_rad + 0.003};
+    }
+    slam.AddOdometry(time_us, Odometry{1, odometry.x_m, odometry.y_m, odometry.yaw_rad});
+    LaserScan scan = CastScan(world, path[i]);
+    for (std::size_t b = 0; b < scan.ranges_m.size(); ++b) scan.ranges_m[b] += Noise(static_cast<int>(i), static_cast<int>(b));
+    slam.AddScan(time_us, scan, MountPose{});
+  }
+  return {slam.Trajectory(), slam.stats(), static_cast<std::int64_t>(slam.graph().vertices.size())};
+}
+
+struct Errors {
+  double position_m_max = 0.0;
+  double position_m_final = 0.0;
+  double yaw_rad_max = 0.0;
+};
+
+// Against the truth expressed in the frame of the first pose (the map frame).
+Errors ErrorsOf(const std::vector<StampedPose>& trajectory) {
+  const std::vector<Pose2> path = TruePath();
+  REQUIRE(trajectory.size() == path.size());
+  Errors errors;
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    const Pose2 truth = Between(path[0], path[i]);
+    const Pose2& estimate = trajectory[i].T_map_base;
+    const double position_m = std::hypot(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m);
+    errors.position_m_max = std::max(errors.position_m_max, position_m);
+    errors.yaw_rad_max = std::max(errors.yaw_rad_max, std::abs(WrapAngle(estimate.yaw_rad - truth.yaw_rad)));
+    errors.position_m_final = position_m;
+  }
+  return errors;
+}
+
+TEST_CASE("slam2d: one pose per scan, at its own time; local maps every 5 m") {
+  const Run run = RunRing(true, true);
+  REQUIRE(run.trajectory.size() == TruePath().size());
+  for (std::size_t i = 0; i < run.trajectory.size(); ++i) {
+    CHECK(run.trajectory[i].time_us == 1'000'000 + static_cast<TimeUs>(i) * 200'000);
+  }
+  // About 65 m of path: 13 maps of 5 m (the last one open).
+  CHECK(run.stats.local_maps >= 12);
+  CHECK(run.stats.local_maps <= 14);
+  CHECK(run.graph_vertices == run.stats.local_maps);
+  CHECK(run.stats.fallbacks <= 2);  // the first turn after the start may miss once
+}
+
+TEST_CASE("slam2d: trajectory recovered with odometry, far better than the odometry") {
+  // Odometry alone ends metres off (0.03 rad/m over 65 m); measured here: 5 cm, 0.005 rad.
+  const Errors errors = ErrorsOf(RunRing(true, false).trajectory);
+  INFO("max " << errors.position_m_max << " m, yaw " << errors.yaw_rad_max << " rad");
+  CHECK(errors.position_m_max < 0.2);
+  CHECK(errors.yaw_rad_max < 0.02);
+}
+
+TEST_CASE("slam2d: trajectory recovered without odometry (constant-velocity guess)") {
+  // Measured: 13 cm, 0.014 rad.
+  const Errors errors = ErrorsOf(RunRing(false, false).trajectory);
+  INFO("max " << errors.position_m_max << " m, yaw " << errors.yaw_rad_max << " rad");
+  CHECK(errors.position_m_max < 0.3);
+  CHECK(errors.yaw_rad_max < 0.03);
+}
+
+TEST_CASE("slam2d: loop closure on the return to the start lowers the error") {
+  const Run open = RunRing(true, false);
+  const Run closed = RunRing(true, true);
+  CHECK(open.stats.loop_closures == 0);
+  CHECK(closed.stats.loop_closures >= 1);
+  const Errors open_errors = ErrorsOf(open.trajectory);
+  const Errors closed_errors = ErrorsOf(closed.trajectory);
+  INFO("final error open " << open_errors.position_m_final << " m, closed " << closed_errors.position_m_final << " m");
+  CHECK(closed_errors.position_m_final < open_errors.position_m_final);
+  CHECK(closed_errors.position_m_final < 0.1);
+}
+
+TEST_CASE("slam2d: two runs give the same bytes") {
+  CHECK(TumText(RunRing(true, true).trajectory) == TumText(RunRing(true, true).trajectory));
+}
+
+TEST_CASE("slam2d: occupancy grid marks walls occupied and the corridor free") {
+  const Run run = RunRing(true, true);
+  const World world = RingWorld();
+  std::vector<LaserScan> scans;
+  const std::vector<Pose2> path = TruePath();
+  for (const Pose2& pose : path) scans.push_back(CastScan(world, pose));
+  std::vector<PosedScan> posed;
+  for (std::size_t i = 0; i < scans.size(); ++i) posed.push_back({run.trajectory[i].T_map_base, &scans[i], MountPose{}});
+  Outcome<GridImage> grid = RenderOccupancyGrid(posed, OccupancyGridParams{});
+  REQUIRE(grid.ok());
+  const GridImage& image = grid.value();
+  // Map frame = first true pose (-7.5, -5, 0): world (x, y) is map (x + 7.5, y + 5).
+  auto pixel = [&](double x_world, double y_world) {
+    const int ix = static_cast<int>(std::floor((x_world + 7.5 - image.origin_x_m) / image.resolution_m));
+    const int iy = static_cast<int>(std::floor((y_world + 5.0 - image.origin_y_m) / image.resolution_m));
+    return image.pixels[static_cast<std::size_t>(image.height - 1 - iy) * image.width + ix];
+  };
+  CHECK(pixel(0.0, -5.0) == kPixelFree);       // corridor centre
+  CHECK(pixel(0.0, -7.01) == kPixelOccupied);  // outer wall
+  CHECK(pixel(0.0, 0.0) == kPixelUnknown);     // inside the block: never seen
+}
+
+}  // namespace
+}  // namespace adit::slam
