@@ -24,7 +24,8 @@
 
 namespace adit::slam {
 
-// The loop matcher's defaults: always search first, over +-1.5 m and +-0.4 rad.
+// The loop matcher's defaults: always search first, over +-2.5 m and +-0.4 rad (drift since
+// the last visit; 1.5 m gave a slightly worse Intel figure, 0.345 vs 0.343 m).
 ScanMatchParams DefaultLoopMatcherParams();
 
 struct LoopClosureParams {
