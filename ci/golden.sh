@@ -11,6 +11,10 @@
 # frame log, then replayed with an operator start before the first frame and the params of
 # fixtures/params/replay.yaml. Outputs per case: import.txt (the import summary),
 # frames.sha256 (hash of the imported frame log), trace.jsonl.
+#
+# Scenario cases: every fixtures/scenarios/*.yaml run closed loop (`adit run`, seed 1); its
+# outputs trace.jsonl, summary.json, truth.tum and frames.sha256 (the frame log's hash)
+# against golden/scenarios/<name>/ (trace and truth gzipped). GOLDEN_CASES=scenarios (or logs) runs only one kind.
 set -euo pipefail
 adit=$(readlink -f "$1")
 update=${2:-}
@@ -42,10 +46,71 @@ first_difference() {  # first_difference EXPECTED ACTUAL
   sed -n "${from},$((line + 2))p" "$2" | cut -c1-300 | sed 's/^/   /'
 }
 
+run_scenario() {  # run_scenario SCENARIO OUTDIR
+  local out=$2
+  mkdir -p "$out"
+  cp "$1" "$out/scenario.yaml"
+  # A failing expectation (exit 1) is a finding the golden files record, not a harness error.
+  local rc=0
+  "$adit" run "$1" --seed 1 --out "$out/run" --quiet > "$out/run.txt" || rc=$?
+  [ "$rc" -le 1 ] || { cat "$out/run.txt"; return 1; }
+  (cd "$out/run" && sha256sum frames.adit > ../frames.sha256 && mv trace.jsonl summary.json truth.tum ..)
+}
+
+compare_case() {  # compare_case GOLDEN_DIR NAME FILES...
+  local dir=$1 name=$2
+  shift 2
+  for file in "$@"; do
+    if ! cmp -s "$work/a/$name/$file" "$work/b/$name/$file"; then
+      echo "FAIL $name/$file: two runs of the same build differ (nondeterminism)"
+      first_difference "$work/a/$name/$file" "$work/b/$name/$file"
+      failures=$((failures + 1))
+      continue
+    fi
+    golden="$dir/$name/$file"
+    # Large text goldens (scenario traces and truths) are kept gzipped (gzip -n: no name or
+    # time in the header) and compared decompressed, byte for byte.
+    if [ "$update" != "--update" ] && [ -f "$golden.gz" ]; then
+      mkdir -p "$work/golden/$name"
+      gzip -dc "$golden.gz" > "$work/golden/$name/$file"
+      golden="$work/golden/$name/$file"
+    fi
+    if [ "$update" = "--update" ]; then
+      mkdir -p "$(dirname "$golden")"
+      case "$file" in
+        trace.jsonl|truth.tum) gzip -n -9 -c "$work/a/$name/$file" > "$golden.gz" ;;
+        *) cp "$work/a/$name/$file" "$golden" ;;
+      esac
+    elif [ ! -f "$golden" ]; then
+      echo "FAIL $name/$file: no golden file $golden"
+      failures=$((failures + 1))
+    elif ! cmp -s "$golden" "$work/a/$name/$file"; then
+      echo "FAIL $name/$file differs from $golden"
+      first_difference "$golden" "$work/a/$name/$file"
+      failures=$((failures + 1))
+    else
+      echo "ok   $name/$file"
+    fi
+  done
+}
+
 failures=0
 cases=0
 shopt -s nullglob
-for input in fixtures/logs/*.clf fixtures/logs/*.log fixtures/logs/*.log.gz fixtures/logs/*.bag; do
+if [ "${GOLDEN_CASES:-all}" != "logs" ]; then
+  for scenario in fixtures/scenarios/*.yaml; do
+    name=$(basename "$scenario" .yaml)
+    cases=$((cases + 1))
+    run_scenario "$scenario" "$work/a/$name"
+    run_scenario "$scenario" "$work/b/$name"
+    compare_case golden/scenarios "$name" trace.jsonl summary.json truth.tum frames.sha256
+  done
+fi
+logs=()
+if [ "${GOLDEN_CASES:-all}" != "scenarios" ]; then
+  logs=(fixtures/logs/*.clf fixtures/logs/*.log fixtures/logs/*.log.gz fixtures/logs/*.bag)
+fi
+for input in "${logs[@]}"; do
   name=$(basename "$input")
   cases=$((cases + 1))
   run_case "$name" "$input" "$work/a/$name"
@@ -75,7 +140,7 @@ for input in fixtures/logs/*.clf fixtures/logs/*.log fixtures/logs/*.log.gz fixt
 done
 
 if [ "$cases" -eq 0 ]; then
-  echo "golden: no cases found in fixtures/logs"
+  echo "golden: no cases found in fixtures/logs or fixtures/scenarios"
   exit 1
 fi
 if [ "$update" = "--update" ]; then

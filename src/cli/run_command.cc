@@ -67,8 +67,10 @@ int RunRun(const RunArgs& args) {
                 x.expected.c_str(), x.measured.c_str());
     failed += x.pass ? 0 : 1;
   }
-  std::fprintf(stderr, "wall %.2f s for %.1f s of mission (%.0fx real time)\n", wall_s, mission_s,
-               wall_s > 0 ? mission_s / wall_s : 0.0);
+  if (!args.quiet) {
+    std::fprintf(stderr, "wall %.2f s for %.1f s of mission (%.0fx real time)\n", wall_s, mission_s,
+                 wall_s > 0 ? mission_s / wall_s : 0.0);
+  }
   std::printf("%s\n", ReproduceLine(args.scenario, options.seed, args.out_dir).c_str());
   return failed > 0 ? 1 : 0;
 }

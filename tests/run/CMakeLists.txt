@@ -12,3 +12,12 @@ if(TARGET adit)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/record_replay.sh $<TARGET_FILE:adit> fixtures/run/tiny.yaml
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
+
+# The scenario goldens (ci/golden.sh's scenario loop): every fixtures/scenarios/*.yaml at
+# seed 1, run twice, against golden/scenarios/ byte for byte. About a minute on 2 cores;
+# with the bag reader built the top-level golden test runs it (with the logs) instead.
+if(TARGET adit AND NOT ADIT_ROSBAG)
+  add_test(NAME golden_scenarios COMMAND bash ${PROJECT_SOURCE_DIR}/ci/golden.sh $<TARGET_FILE:adit>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(golden_scenarios PROPERTIES ENVIRONMENT GOLDEN_CASES=scenarios TIMEOUT 600)
+endif()
