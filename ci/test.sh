@@ -45,7 +45,7 @@ CXX=g++ bash ci/build.sh gcc-debug -DCMAKE_BUILD_TYPE=Debug -DADIT_BENCH=OFF
 run_ctest gcc-debug
 
 echo "== fuzz"
-CXX=clang++ bash ci/build.sh fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DADIT_FUZZ=ON -DADIT_ROSBAG=OFF \
+CXX=clang++ bash ci/build.sh fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DADIT_FUZZ=ON \
   -DADIT_TESTS=OFF -DADIT_BENCH=OFF
 seconds=${ADIT_FUZZ_SECONDS:-30}
 for target in build/fuzz/fuzz/*_fuzz; do

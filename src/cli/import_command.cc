@@ -48,6 +48,13 @@ int RunImport(const ImportArgs& args) {
     std::fprintf(stderr, "adit: %s\n", log.error().message.c_str());
     return 1;
   }
+  if (log.value().frames.empty()) {
+    // A file with no line or message adit knows (a picture, a log of another robot's
+    // format) is not a log worth writing: say so rather than write an empty frame log.
+    std::fprintf(stderr, "adit: %s: no laser scan or odometry found; not a CARMEN log or ROS bag adit reads\n",
+                 args.input.c_str());
+    return 1;
+  }
   auto writer = FrameLogWriter::Create(args.output, log.value().sensors);
   if (!writer.ok()) {
     std::fprintf(stderr, "adit: %s\n", writer.error().message.c_str());

@@ -3,6 +3,8 @@
 // by the writer and by the reader.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -53,10 +55,16 @@ bool SameFrames(const std::vector<Frame>& a, const std::vector<Frame>& b) {
   return true;
 }
 
+// A file name in the temp folder, unique to this process: several build trees may run
+// their tests at the same time.
+std::string TempPath(const std::string& name) {
+  return "/tmp/adit_" + std::to_string(::getpid()) + "_" + name;
+}
+
 }  // namespace
 
 TEST_CASE("frame log round-trips every frame type through a file") {
-  const std::string path = "frame_log_test_roundtrip.adit";
+  const std::string path = TempPath("roundtrip.adit");
   {
     auto writer = FrameLogWriter::Create(path, TestSensors());
     REQUIRE(writer.ok());
@@ -128,7 +136,7 @@ TEST_CASE("a damaged record is reported with its record number and byte offset")
 }
 
 TEST_CASE("the writer refuses frames the reader would reject, and writes nothing for them") {
-  const std::string path = "frame_log_test_refuse.adit";
+  const std::string path = TempPath("refuse.adit");
   auto created = FrameLogWriter::Create(path, TestSensors());
   REQUIRE(created.ok());
   FrameLogWriter& writer = *created.value();
