@@ -45,6 +45,7 @@ add_subdirectory(src/control)
 add_subdirectory(src/mission)
 add_subdirectory(src/core)
 add_subdirectory(src/sim)
+add_subdirectory(src/run)
 add_subdirectory(src/cli)
 
 if(ADIT_TESTS)
