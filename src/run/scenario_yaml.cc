@@ -161,7 +161,10 @@ void ReadWorld(YamlReader& r, const YAML::Node& w, const std::string& file, Worl
   });
   const std::pair<const char*, std::vector<WorldSpec::Patch>*> patches[] = {
       {"steps", &spec->steps}, {"low_ceilings", &spec->low_ceilings}, {"water", &spec->water}};
-  for (const auto& [key, list] : patches) {
+  for (const auto& patch : patches) {
+    // Not a structured binding: clang 14 cannot capture one in the lambda below.
+    const char* key = patch.first;
+    std::vector<WorldSpec::Patch>* list = patch.second;
     const std::string k = key;
     const char* z_key = k == "steps" ? "floor_z_m" : k == "water" ? "surface_z_m" : "ceiling_z_m";
     ForEach(r, w, p, key, [&](const YAML::Node& n, const std::string& at) {
@@ -241,7 +244,9 @@ void ReadDriver(YamlReader& r, const YAML::Node& n, DriverSpec* driver);
 void ReadExpectations(YamlReader& r, const YAML::Node& n, std::vector<Expectation>* expectations);
 void ReadCoreBlock(YamlReader& r, const YAML::Node& n, const std::string& text, Scenario* s);
 
-Outcome<Scenario> ParseScenario(const std::string& text, const std::string& file_name) {
+namespace {
+
+Outcome<Scenario> ParseScenarioUnguarded(const std::string& text, const std::string& file_name) {
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -272,6 +277,17 @@ Outcome<Scenario> ParseScenario(const std::string& text, const std::string& file
   ReadExpectations(r, root["expectations"], &s.expectations);
   if (r.failed()) return r.error();
   return s;
+}
+
+}  // namespace
+
+Outcome<Scenario> ParseScenario(const std::string& text, const std::string& file_name) {
+  // yaml-cpp reports some malformed documents by throwing from node access, not from Load.
+  try {
+    return ParseScenarioUnguarded(text, file_name);
+  } catch (const YAML::Exception& e) {
+    return Error{file_name + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " + e.msg};
+  }
 }
 
 Outcome<Scenario> LoadScenario(const std::string& path) {

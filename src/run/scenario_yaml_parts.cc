@@ -167,6 +167,7 @@ void ReadExpectation(YamlReader& r, const YAML::Node& e, const std::string& at, 
   r.Require(e, at, "id");
   r.Require(e, at, "kind");
   r.String(e, at, "id", &x->id);
+  if (!r.failed() && x->id.empty()) r.Fail(e["id"], JoinPath(at, "id") + ": must not be empty");
   r.String(e, at, "requirement", &x->requirement);
   int kind = 0;
   r.Choice(e, at, "kind",
