@@ -3,6 +3,7 @@
 #include <variant>
 
 #include "base/check.h"
+#include "base/reason_text.h"
 #include "control/gap_follower.h"
 #include "control/safety_reflex.h"
 #include "control/scan_points.h"
@@ -20,6 +21,7 @@ Core::Core(const CoreParams& params, const SensorTable& sensors) : params_(param
       break;
     }
   }
+  if (params_.slam_enabled) slam_ = std::make_unique<slam::Slam2d>(params_.slam);
 }
 
 StepOutput Core::Step(const Frame& frame) {
@@ -34,7 +36,7 @@ StepOutput Core::Step(const Frame& frame) {
   if (auto why = CheckFrame(frame, sensors_)) {
     out.events.push_back(Event{"frame_rejected", *why});
   } else {
-    Route(frame, &obs);  // 2.
+    Route(frame, &obs, &out);  // 2.
   }
   obs.odometer_m = odometry_.odometer_m();
   obs.pose = odometry_.T_odom_base();
@@ -57,13 +59,15 @@ StepOutput Core::Step(const Frame& frame) {
   return out;
 }
 
-void Core::Route(const Frame& frame, Observation* obs) {
+void Core::Route(const Frame& frame, Observation* obs, StepOutput* out) {
   if (const auto* odom = std::get_if<Odometry>(&frame.data)) {
     odometry_.Add(*odom);
+    if (slam_) slam_->AddOdometry(now_us_, *odom);
   } else if (const auto* scan = std::get_if<LaserScan>(&frame.data)) {
     if (horizontal_laser_id_ && scan->sensor_id == *horizontal_laser_id_) {
       last_horizontal_scan_ = *scan;
       obs->horizontal_laser_frame = true;
+      if (slam_) Localise(*scan, out);
     }
   } else if (const auto* tilt = std::get_if<TiltScan>(&frame.data)) {
     obs->tilt_frame = true;
@@ -72,6 +76,20 @@ void Core::Route(const Frame& frame, Observation* obs) {
     obs->gas = *gas;
   } else if (const auto* op = std::get_if<OperatorCommand>(&frame.data)) {
     obs->operator_action = op->action;
+  }
+}
+
+void Core::Localise(const LaserScan& scan, StepOutput* out) {
+  const std::size_t events_before = slam_->loop_closure_events().size();
+  const slam::Slam2dUpdate update = slam_->AddScan(now_us_, scan, T_base_horizontal_);
+  out->pose = update.T_map_base;
+  if (update.odometry_fallback) out->events.push_back(Event{"slam_fallback", "scan matching failed; pose from the motion guess"});
+  const auto& events = slam_->loop_closure_events();
+  for (std::size_t i = events_before; i < events.size(); ++i) {
+    if (!events[i].accepted) continue;
+    out->events.push_back(Event{"loop_closure", "local map " + std::to_string(events[i].new_map) + " to " +
+                                                    std::to_string(events[i].old_map) + ", inliers " +
+                                                    Fixed2(events[i].inlier_fraction)});
   }
 }
 

@@ -11,11 +11,15 @@
 //      recorded), retract -> reverse along the route, anything else -> stop;
 //   5. command limits: clamp to the vehicle, then the safety reflex, then the speed ramp;
 //   6. heartbeat telemetry when due.
+// With slam_enabled, step 2 also feeds odometry and horizontal scans to Slam2d; its pose
+// estimate (T_map_base) and loop closures go into the output. Graph optimisation happens
+// inside that call, at a fixed point of the step, never in the background.
 // Time is the frame time; frames of different sensors may arrive slightly out of order, so
 // the core's clock is the largest frame time seen (never decreasing).
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 
 #include "base/frame.h"
@@ -25,6 +29,7 @@
 #include "core/core_params.h"
 #include "core/odometry_tracker.h"
 #include "mission/supervisor.h"
+#include "slam/slam2d.h"
 
 namespace adit {
 
@@ -38,7 +43,8 @@ class Core {
   MissionState state() const { return supervisor_.state; }
 
  private:
-  void Route(const Frame& frame, Observation* obs);
+  void Route(const Frame& frame, Observation* obs, StepOutput* out);
+  void Localise(const LaserScan& scan, StepOutput* out);
   Command Behave(MissionState state);
   Command Limit(const Command& desired, StepOutput* out);
 
@@ -51,6 +57,7 @@ class Core {
   OdometryTracker odometry_;
   RouteRecorder route_;
   SpeedRamp ramp_;
+  std::unique_ptr<slam::Slam2d> slam_;  // only with params.slam_enabled
   std::optional<LaserScan> last_horizontal_scan_;
   bool reflex_active_ = false;  // to report reflex stops once, not on every step
   TimeUs now_us_ = 0;

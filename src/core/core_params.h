@@ -11,6 +11,7 @@
 #include "control/route_follower.h"
 #include "control/safety_reflex.h"
 #include "mission/mission_params.h"
+#include "slam/slam2d.h"
 
 namespace adit {
 
@@ -21,15 +22,22 @@ struct CoreParams {
   GapFollowerParams gap_follower;
   RouteParams route;
   CommandLimitsParams limits;
+  // 2-D SLAM inside Step. Off by default for now: control still steers by odometry, and
+  // matching every scan costs ~0.2 ms, which the closed-loop speed goals cannot yet afford
+  // (docs/slam2d.md). On, the pose estimate and loop closures go into the trace.
+  bool slam_enabled = false;
+  slam::Slam2dParams slam;
 
   template <class V>
   void VisitFields(V& v) {
+    v.Field("slam_enabled", slam_enabled, "", "run 2-D SLAM on the horizontal laser; poses and loop closures go into the trace");
     v.Group("vehicle", vehicle, "the vehicle's shape and limits (Groundhog defaults)");
     v.Group("supervisor", supervisor, "mission supervisor: gas, watchdogs, budget, scans (docs/state-chart.md)");
     v.Group("reflex", reflex, "safety reflex: the stopping envelope's margins");
     v.Group("gap_follower", gap_follower, "explore behaviour until the planner lands: widest free gap");
     v.Group("route", route, "retract behaviour until the planner lands: reverse along the breadcrumbs");
     v.Group("limits", limits, "command limits applied last: speed ramp");
+    v.Group("slam", slam, "2-D SLAM: scan matching, local maps, pose graph, loop closure (docs/slam2d.md)");
   }
   // Every group's IsValid; `why` names the group.
   bool IsValid(std::string* why) const;

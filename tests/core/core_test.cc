@@ -176,3 +176,28 @@ TEST_CASE("the core's clock never goes back, even when sensors interleave out of
 }
 
 }  // namespace adit
+
+namespace adit {
+
+TEST_CASE("with SLAM on, every horizontal scan yields a pose estimate that follows the motion") {
+  CoreParams params;
+  params.slam_enabled = true;
+  Run run(params);
+  run.Step(OperatorCommand{OperatorAction::kStart});
+  // A room-like scan: corridor walls plus an end wall 20 m ahead, seen as the vehicle
+  // advances 1 m along x; the end wall pins the along-corridor position.
+  StepOutput out;
+  double x_m = 0.0;
+  for (int i = 0; i < 50; ++i) {
+    out = run.Cycle(Corridor(2.0, 20.0 - x_m), x_m);
+    REQUIRE(out.pose.has_value());
+    x_m += 0.02;
+  }
+  CHECK(out.pose->x_m == Approx(x_m - 0.02).margin(0.05));
+  CHECK(std::fabs(out.pose->y_m) < 0.05);
+  CHECK(std::fabs(out.pose->yaw_rad) < 0.02);
+  StepOutput odometry_step = run.Step(Odometry{kOdom, x_m, 0.0, 0.0});
+  CHECK_FALSE(odometry_step.pose.has_value());  // only scans carry a new estimate
+}
+
+}  // namespace adit
