@@ -40,7 +40,8 @@ Status FrameLogWriter::Append(const Frame& frame) {
 }
 
 Status FrameLogWriter::WriteBytes(const std::string& bytes) {
-  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size() || std::fflush(file_) != 0) {
+  const bool flush = options_.flush_each_record || options_.sync_each_record;
+  if (std::fwrite(bytes.data(), 1, bytes.size(), file_) != bytes.size() || (flush && std::fflush(file_) != 0)) {
     return Error{path_ + ": write failed: " + std::strerror(errno)};
   }
   if (options_.sync_each_record && ::fdatasync(fileno(file_)) != 0) {

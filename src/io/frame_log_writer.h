@@ -2,7 +2,8 @@
 // (io/frame_validate.h) and flushed to the operating system before Append returns, so a
 // crash of the process loses nothing already appended; with sync_each_record the record
 // is also on the disk (fdatasync) before Append returns, so a power cut loses at most the
-// record in flight. A rejected frame is not written, and the file stays valid.
+// record in flight. A rejected frame is not written, and the file stays valid. Close (or
+// the destructor) flushes whatever is buffered.
 #pragma once
 
 #include <cstdio>
@@ -16,6 +17,10 @@
 namespace adit {
 
 struct FrameLogWriterOptions {
+  // Flush each record to the operating system (a crash of the process loses nothing
+  // appended). Off only where the log can be made again exactly -- the simulator's runner,
+  // whose run is fixed by its scenario and seed -- so records go out in large buffers.
+  bool flush_each_record = true;
   bool sync_each_record = false;  // fdatasync after each record: power-cut safe, slower
 };
 

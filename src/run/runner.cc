@@ -182,7 +182,9 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, const sim::World& world, const 
 Status ClosedLoop::Open() {
   const std::string& dir = options_.out_dir;
   if (Status st = MakeDirectories(dir)) return st;
-  Outcome<std::unique_ptr<FrameLogWriter>> log = FrameLogWriter::Create(dir + "/" + kFramesFile, sensors_);
+  Outcome<std::unique_ptr<FrameLogWriter>> log = FrameLogWriter::Create(
+      dir + "/" + kFramesFile, sensors_,
+      FrameLogWriterOptions{/*flush_each_record=*/false, /*sync_each_record=*/false});  // remade exactly from the seed
   if (!log.ok()) return log.error();
   log_ = std::move(log).value();
   if (Status st = trace_sink_.Open(dir + "/" + kTraceFile)) return st;
