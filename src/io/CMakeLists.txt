@@ -3,6 +3,7 @@ add_library(adit_io STATIC
   file.cc
   json_writer.cc
   params_yaml.cc
+  text_fields.cc
   trace_writer.cc
   frame_log_format.cc
   frame_log_reader.cc

@@ -10,6 +10,7 @@
 
 #include "base/check.h"
 #include "io/json_writer.h"
+#include "io/text_fields.h"
 
 namespace adit {
 namespace {
@@ -29,28 +30,6 @@ void AppendSeconds(TimeUs time_us, std::string* out) {
 void AppendNumberThenSpace(double value, std::string* out) {
   AppendJsonNumber(value, out);
   out->push_back(' ');
-}
-
-// Splits on spaces and tabs.
-std::vector<std::string_view> Words(std::string_view line) {
-  std::vector<std::string_view> words;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    std::size_t j = i;
-    while (j < line.size() && line[j] != ' ' && line[j] != '\t' && line[j] != '\r') ++j;
-    if (j > i) words.push_back(line.substr(i, j - i));
-    i = j;
-  }
-  return words;
-}
-
-bool ParseDouble(std::string_view word, double* value) {
-  // strtod needs a terminated string; words are short.
-  const std::string text(word);
-  char* end = nullptr;
-  *value = std::strtod(text.c_str(), &end);
-  return end == text.c_str() + text.size() && std::isfinite(*value);
 }
 
 void AppendPngData(png_structp png, png_bytep data, png_size_t length) {
@@ -88,13 +67,13 @@ Outcome<std::vector<StampedPose>> ParseTum(std::string_view text, const std::str
     const std::string_view line = text.substr(start, end - start);
     start = end + 1;
     ++line_number;
-    const std::vector<std::string_view> words = Words(line);
+    const std::vector<std::string_view> words = SplitWords(line);
     if (words.empty() || words[0][0] == '#') continue;
     const std::string where = name + ":" + std::to_string(line_number) + ": ";
     if (words.size() != 8) return Error{where + "expected 8 fields (t x y z qx qy qz qw), got " + std::to_string(words.size())};
     double v[8];
     for (int i = 0; i < 8; ++i) {
-      if (!ParseDouble(words[i], &v[i])) return Error{where + "field " + std::to_string(i + 1) + " is not a finite number"};
+      if (!ParseFiniteDouble(words[i], &v[i])) return Error{where + "field " + std::to_string(i + 1) + " is not a finite number"};
     }
     // Yaw of the quaternion (ZYX Euler), valid for any tilt; for a planar pose exact.
     const double qx = v[4], qy = v[5], qz = v[6], qw = v[7];

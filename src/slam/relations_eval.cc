@@ -1,4 +1,5 @@
 #include "slam/relations_eval.h"
+#include "io/text_fields.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,26 +10,6 @@ namespace adit::slam {
 namespace {
 
 constexpr double kDegPerRad = 57.29577951308232;
-
-std::vector<std::string_view> Words(std::string_view line) {
-  std::vector<std::string_view> words;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
-    std::size_t j = i;
-    while (j < line.size() && line[j] != ' ' && line[j] != '\t' && line[j] != '\r') ++j;
-    if (j > i) words.push_back(line.substr(i, j - i));
-    i = j;
-  }
-  return words;
-}
-
-bool ParseDouble(std::string_view word, double* value) {
-  const std::string text(word);
-  char* end = nullptr;
-  *value = std::strtod(text.c_str(), &end);
-  return end == text.c_str() + text.size() && std::isfinite(*value);
-}
 
 // The pose whose stamp is nearest `time_us` within the tolerance (step 1), by binary search.
 std::optional<Pose2> PoseAt(const std::vector<StampedPose>& sorted, TimeUs time_us, TimeUs tolerance_us) {
@@ -68,7 +49,7 @@ Outcome<std::vector<Relation>> ParseRelations(std::string_view text, const std::
   while (start < text.size()) {
     std::size_t end = text.find('\n', start);
     if (end == std::string_view::npos) end = text.size();
-    const std::vector<std::string_view> words = Words(text.substr(start, end - start));
+    const std::vector<std::string_view> words = SplitWords(text.substr(start, end - start));
     start = end + 1;
     ++line_number;
     if (words.empty() || words[0][0] == '#') continue;
@@ -78,7 +59,7 @@ Outcome<std::vector<Relation>> ParseRelations(std::string_view text, const std::
     }
     double v[8];
     for (int i = 0; i < 8; ++i) {
-      if (!ParseDouble(words[i], &v[i])) return Error{where + "field " + std::to_string(i + 1) + " is not a finite number"};
+      if (!ParseFiniteDouble(words[i], &v[i])) return Error{where + "field " + std::to_string(i + 1) + " is not a finite number"};
     }
     relations.push_back({SecondsToUs(v[0]), SecondsToUs(v[1]), Pose2{v[2], v[3], v[7]}, line_number});
   }
