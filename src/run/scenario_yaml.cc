@@ -22,19 +22,6 @@ std::string Folder(const std::string& path) {
   return slash == std::string::npos ? "" : path.substr(0, slash + 1);
 }
 
-// Each element of a list at map[key], read by `read(element, path)`.
-template <class F>
-void ForEach(YamlReader& r, const YAML::Node& map, const std::string& path, const char* key, F read) {
-  if (r.failed() || !map.IsMap()) return;
-  const YAML::Node list = map[key];
-  if (!list || list.IsNull()) return;
-  const std::string at = JoinPath(path, key);
-  if (!list.IsSequence()) {
-    r.Fail(list, at + ": expected a list");
-    return;
-  }
-  for (std::size_t i = 0; i < list.size() && !r.failed(); ++i) read(list[i], at + "[" + std::to_string(i) + "]");
-}
 
 void ReadDrift(YamlReader& r, const YAML::Node& n, const std::string& p, sim::DriftSpec* d) {
   if (!r.CheckKeys(n, p, {"name", "centreline", "floor_z_m", "width_m", "height_m"})) return;

@@ -15,18 +15,6 @@ const std::uint16_t kSensorIds[] = {kHorizontalId, kVerticalId, kUpwardId, kTilt
                                     sim::kAllSensors};
 const Keys kStateNames = {"idle", "explore", "scan", "blocked", "retract", "exited", "aborted"};
 
-template <class F>
-void ForEach(YamlReader& r, const YAML::Node& map, const std::string& path, const char* key, F read) {
-  if (r.failed() || !map.IsMap()) return;
-  const YAML::Node list = map[key];
-  if (!list || list.IsNull()) return;
-  const std::string at = JoinPath(path, key);
-  if (!list.IsSequence()) {
-    r.Fail(list, at + ": expected a list");
-    return;
-  }
-  for (std::size_t i = 0; i < list.size() && !r.failed(); ++i) read(list[i], at + "[" + std::to_string(i) + "]");
-}
 
 // begin_s / end_s of a window: both required, end after begin.
 void ReadWindow(YamlReader& r, const YAML::Node& n, const std::string& p, sim::TimeWindow* w) {

@@ -72,6 +72,21 @@ class YamlReader {
 
 std::string JoinPath(const std::string& path, const std::string& key);
 
+// Each element of the list at map[key], read by `read(element, path)`; a missing or null
+// key is an empty list, anything but a list an error.
+template <class F>
+void ForEach(YamlReader& r, const YAML::Node& map, const std::string& path, const char* key, F read) {
+  if (r.failed() || !map.IsMap()) return;
+  const YAML::Node list = map[key];
+  if (!list || list.IsNull()) return;
+  const std::string at = JoinPath(path, key);
+  if (!list.IsSequence()) {
+    r.Fail(list, at + ": expected a list");
+    return;
+  }
+  for (std::size_t i = 0; i < list.size() && !r.failed(); ++i) read(list[i], at + "[" + std::to_string(i) + "]");
+}
+
 // Reads a params struct (base/params.h VisitFields) from a mapping, strictly: its fields,
 // its groups, and `extra_keys` the caller reads itself. Then the struct's IsValid, whose
 // message is reported at the mapping's line as "FILE:LINE: path: why".
