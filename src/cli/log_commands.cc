@@ -1,5 +1,6 @@
 // `adit log check LOG` and `adit log cat LOG`.
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "cli/commands.h"
@@ -8,19 +9,33 @@
 #include "io/trace_writer.h"
 
 namespace adit::cli {
+namespace {
 
-int RunLogCheck(const std::string& log_path) {
+// Opens a frame log for reading, or prints why not and sets *exit_code (2: the file cannot
+// be read; 1: it is not a valid frame log).
+std::optional<FrameLogReader> OpenLog(const std::string& log_path, int* exit_code) {
   Outcome<std::string> bytes = ReadFile(log_path);
   if (!bytes.ok()) {
     std::fprintf(stderr, "adit: %s\n", bytes.error().message.c_str());
-    return 2;
+    *exit_code = 2;
+    return std::nullopt;
   }
   Outcome<FrameLogReader> opened = FrameLogReader::Open(std::move(bytes).value(), log_path);
   if (!opened.ok()) {
     std::fprintf(stderr, "adit: %s\n", opened.error().message.c_str());
-    return 1;
+    *exit_code = 1;
+    return std::nullopt;
   }
-  FrameLogReader& reader = opened.value();
+  return std::move(opened).value();
+}
+
+}  // namespace
+
+int RunLogCheck(const std::string& log_path) {
+  int exit_code = 0;
+  std::optional<FrameLogReader> opened = OpenLog(log_path, &exit_code);
+  if (!opened) return exit_code;
+  FrameLogReader& reader = *opened;
   Frame frame;
   std::int64_t counts[7] = {};
   while (reader.Next(&frame)) ++counts[static_cast<int>(TypeOf(frame))];
@@ -40,17 +55,10 @@ int RunLogCheck(const std::string& log_path) {
 }
 
 int RunLogCat(const std::string& log_path) {
-  Outcome<std::string> bytes = ReadFile(log_path);
-  if (!bytes.ok()) {
-    std::fprintf(stderr, "adit: %s\n", bytes.error().message.c_str());
-    return 2;
-  }
-  Outcome<FrameLogReader> opened = FrameLogReader::Open(std::move(bytes).value(), log_path);
-  if (!opened.ok()) {
-    std::fprintf(stderr, "adit: %s\n", opened.error().message.c_str());
-    return 1;
-  }
-  FrameLogReader& reader = opened.value();
+  int exit_code = 0;
+  std::optional<FrameLogReader> opened = OpenLog(log_path, &exit_code);
+  if (!opened) return exit_code;
+  FrameLogReader& reader = *opened;
   // One header line with the sensor table, then one line per frame.
   std::string header = "{\"sensors\":[";
   for (std::size_t i = 0; i < reader.sensors().sensors.size(); ++i) {

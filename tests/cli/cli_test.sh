@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# The command line's contract, end to end: exit codes (0 fine, 1 bad or incomplete input,
+# 2 unreadable), messages naming file and line or record and byte, and recovery of a cut
+# log by `log cat`. Usage: cli_test.sh ADIT_BIN REPO_ROOT
+set -u
+adit=$1
+root=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+expect() {  # expect NAME WANT_EXIT GOT_EXIT
+  if [ "$2" != "$3" ]; then echo "FAIL $1: exit $3, want $2"; failures=$((failures + 1)); else echo "ok   $1"; fi
+}
+contains() {  # contains NAME FILE TEXT
+  if grep -qF -- "$3" "$2"; then echo "ok   $1"; else echo "FAIL $1: no '$3' in:"; cat "$2"; failures=$((failures + 1)); fi
+}
+
+"$adit" import "$root/fixtures/logs/mit-csail-head300.clf" --out "$work/a.adit" > "$work/out" 2>&1
+expect "import a CARMEN log" 0 $?
+"$adit" log check "$work/a.adit" > "$work/out" 2>&1
+expect "log check of a whole log" 0 $?
+contains "log check counts the frames" "$work/out" "valid: 594 frames"
+
+"$adit" log cat "$work/a.adit" > "$work/cat" 2>&1
+expect "log cat of a whole log" 0 $?
+lines=$(wc -l < "$work/cat")
+expect "log cat prints a header line and 594 frames" 595 "$lines"
+
+head -c 50000 "$work/a.adit" > "$work/cut.adit"
+"$adit" log check "$work/cut.adit" > "$work/out" 2>&1
+expect "log check of a cut log" 1 $?
+contains "the cut is named with record and byte" "$work/out" "truncated tail"
+"$adit" log cat "$work/cut.adit" > "$work/cat" 2> "$work/err"
+expect "log cat of a cut log" 1 $?
+contains "log cat says what it dropped" "$work/err" "bytes dropped"
+[ "$(wc -l < "$work/cat")" -gt 10 ] && echo "ok   log cat recovers frames of a cut log" ||
+  { echo "FAIL log cat recovered nothing"; failures=$((failures + 1)); }
+
+"$adit" log check "$work/missing.adit" > "$work/out" 2>&1
+expect "log check of a missing file" 2 $?
+
+printf 'FLASER 3 1.0 2.0\n' > "$work/bad.clf"
+"$adit" import "$work/bad.clf" --out "$work/b.adit" > "$work/out" 2>&1
+expect "import of a malformed CARMEN line" 1 $?
+contains "the malformed line is named FILE:LINE" "$work/out" "bad.clf:1:"
+
+printf 'vehicle:\n  widht_m: 1\n' > "$work/p.yaml"
+"$adit" params print --params "$work/p.yaml" > "$work/out" 2>&1
+expect "params with an unknown key" 1 $?
+contains "the unknown key is named with its line" "$work/out" "p.yaml:2: unknown key 'vehicle.widht_m'"
+
+"$adit" replay "$work/a.adit" --out "$work/r" --start --quiet > "$work/out" 2>&1
+expect "replay of a whole log" 0 $?
+[ -s "$work/r/trace.jsonl" ] && [ -s "$work/r/summary.json" ] && echo "ok   replay writes trace and summary" ||
+  { echo "FAIL replay outputs missing"; failures=$((failures + 1)); }
+
+if [ "$failures" -gt 0 ]; then echo "cli: $failures failures"; exit 1; fi
+echo "cli: all checks pass"
