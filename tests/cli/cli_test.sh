@@ -54,5 +54,13 @@ expect "replay of a whole log" 0 $?
 [ -s "$work/r/trace.jsonl" ] && [ -s "$work/r/summary.json" ] && echo "ok   replay writes trace and summary" ||
   { echo "FAIL replay outputs missing"; failures=$((failures + 1)); }
 
+"$adit" map "$root/fixtures/logs/intel-first60s.bag" --out "$work/map" > "$work/out" 2>&1
+expect "map of a real bag" 0 $?
+scans=$("$adit" import "$root/fixtures/logs/intel-first60s.bag" --out "$work/i.adit" | sed -nE 's/.*\(([0-9]+) laser scans.*/\1/p')
+expect "map writes one TUM pose per scan" "$scans" "$(wc -l < "$work/map/trajectory.tum")"
+contains "map writes a map_server YAML" "$work/map/map.yaml" "image: map.pgm"
+[ "$(head -c 2 "$work/map/map.pgm")" = "P5" ] && echo "ok   map writes a binary PGM" ||
+  { echo "FAIL map.pgm is not P5"; failures=$((failures + 1)); }
+
 if [ "$failures" -gt 0 ]; then echo "cli: $failures failures"; exit 1; fi
 echo "cli: all checks pass"
