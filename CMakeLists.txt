@@ -40,6 +40,8 @@ if(ADIT_ROSBAG)
   add_subdirectory(src/rosbag)
 endif()
 add_subdirectory(src/slam)
+add_subdirectory(src/terrain)
+add_subdirectory(src/plan)
 include(src/slam/scan_matching.cmake)  # adit_scan_matching: its own library, see the file
 add_subdirectory(src/control)
 add_subdirectory(src/mission)

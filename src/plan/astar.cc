@@ -1,0 +1,257 @@
+#include "plan/astar.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace adit::plan {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// Step 4: true when a comes after b, so the heap's top is the smallest (f, h, index). A type,
+// not a function pointer, so that the heap operations inline it.
+struct After {
+  bool operator()(const OpenEntry& a, const OpenEntry& b) const {
+    if (a.f != b.f) return a.f > b.f;
+    if (a.h != b.h) return a.h > b.h;
+    return a.index > b.index;
+  }
+};
+
+struct Search {
+  bool found = false;
+  bool budget_spent = false;
+  double cost = 0.0;
+  std::int64_t expansions = 0;
+  std::vector<std::uint32_t> path;  // state indices, start to goal
+};
+
+struct Lattice {
+  const CSpace* cspace = nullptr;
+  std::vector<std::vector<LatticeMove>> moves;  // per heading
+
+  // (y, x, heading) order: a move changes x and y by a few cells and the heading by one, so
+  // the states it touches lie close together in memory.
+  std::uint32_t Index(int ix, int iy, std::int64_t k) const {
+    return static_cast<std::uint32_t>((static_cast<std::int64_t>(iy) * cspace->width + ix) * cspace->headings + k);
+  }
+  void Decode(std::uint32_t index, int* ix, int* iy, std::int64_t* k) const {
+    const std::uint32_t cell = index / static_cast<std::uint32_t>(cspace->headings);
+    *k = index % static_cast<std::uint32_t>(cspace->headings);
+    *iy = static_cast<int>(cell / static_cast<std::uint32_t>(cspace->width));
+    *ix = static_cast<int>(cell % static_cast<std::uint32_t>(cspace->width));
+  }
+  double DistanceToGoal(int ix, int iy, const Point2& goal) const {
+    const double x = cspace->origin_x_m + (ix + 0.5) * cspace->cell_m;
+    const double y = cspace->origin_y_m + (iy + 0.5) * cspace->cell_m;
+    return std::sqrt((x - goal.x_m) * (x - goal.x_m) + (y - goal.y_m) * (y - goal.y_m));
+  }
+};
+
+std::vector<std::uint32_t> TracePath(const std::vector<AStarWorkspace::Slot>& slots, std::uint32_t start,
+                                     std::uint32_t goal) {
+  std::vector<std::uint32_t> path{goal};
+  while (path.back() != start) path.push_back(slots[path.back()].parent);
+  std::reverse(path.begin(), path.end());
+  return path;
+}
+
+// A new generation for `states` states: every entry of the workspace becomes stale.
+void NewSearch(std::size_t states, AStarWorkspace* ws) {
+  if (ws->slots.size() != states || ws->generation >= (1u << 31) - 1) {
+    ws->slots.assign(states, AStarWorkspace::Slot{});
+    ws->generation = 0;
+  }
+  ++ws->generation;
+  ws->open.clear();
+}
+
+// Steps 2-4: one A* search to the disc of radius_m around goal.
+Search RunSearch(const Lattice& lattice, std::uint32_t start, const Point2& goal, double radius_m,
+                 const AStarParams& params, AStarWorkspace* ws) {
+  const CSpace& cs = *lattice.cspace;
+  NewSearch(static_cast<std::size_t>(cs.headings) * cs.width * cs.height, ws);
+  const std::uint32_t seen = 2 * ws->generation;
+  const std::uint32_t closed = seen + 1;
+  std::vector<AStarWorkspace::Slot>& slots = ws->slots;
+  // Distances to the goal per cell, once per search: the heuristic and the goal test read them.
+  ws->goal_distance_m.resize(static_cast<std::size_t>(cs.width) * cs.height);
+  for (int y = 0; y < cs.height; ++y) {
+    for (int x = 0; x < cs.width; ++x) ws->goal_distance_m[static_cast<std::size_t>(y) * cs.width + x] = lattice.DistanceToGoal(x, y, goal);
+  }
+  auto distance = [&](int x, int y) { return ws->goal_distance_m[static_cast<std::size_t>(y) * cs.width + x]; };
+  auto heuristic = [&](int x, int y) { return std::max(0.0, distance(x, y) - radius_m); };
+  auto push = [&](const OpenEntry& entry) {
+    ws->open.push_back(entry);
+    std::push_heap(ws->open.begin(), ws->open.end(), After{});
+  };
+  int ix = 0, iy = 0;
+  std::int64_t k = 0;
+  lattice.Decode(start, &ix, &iy, &k);
+  slots[start] = {0.0, start, seen};
+  push({heuristic(ix, iy), heuristic(ix, iy), start});
+  Search search;
+  while (!ws->open.empty()) {
+    std::pop_heap(ws->open.begin(), ws->open.end(), After{});
+    const OpenEntry top = ws->open.back();
+    ws->open.pop_back();
+    if (slots[top.index].stamp == closed) continue;  // a stale entry (lazy deletion)
+    lattice.Decode(top.index, &ix, &iy, &k);
+    if (distance(ix, iy) <= radius_m) {
+      search.found = true;
+      search.cost = slots[top.index].g;
+      search.path = TracePath(slots, start, top.index);
+      return search;
+    }
+    if (search.expansions == params.expansions_max) {
+      search.budget_spent = true;
+      return search;
+    }
+    ++search.expansions;
+    slots[top.index].stamp = closed;
+    const double g_top = slots[top.index].g;
+    for (const LatticeMove& move : lattice.moves[k]) {
+      const int nx = ix + move.dx, ny = iy + move.dy;
+      const std::int64_t nk = (k + move.dk + cs.headings) % cs.headings;
+      if (!cs.Contains(nx, ny)) continue;
+      const std::uint32_t c = cs.At(nk, nx, ny);
+      if (c == kInfinite) continue;
+      const std::uint32_t next = lattice.Index(nx, ny, nk);
+      AStarWorkspace::Slot& slot = slots[next];
+      if (slot.stamp == closed) continue;
+      const double g_next = g_top + move.length_m * (1.0 + params.cost_weight * static_cast<double>(c) / cs.cost_norm);
+      if (slot.stamp == seen && !(g_next < slot.g)) continue;
+      slot = {g_next, top.index, seen};
+      const double h = heuristic(nx, ny);
+      push({g_next + h, h, next});
+    }
+  }
+  return search;
+}
+
+PlanResult Fail(PlanResult result, PlanFailure failure, const std::string& why) {
+  result.ok = false;
+  result.failure = failure;
+  result.why = why;
+  return result;
+}
+
+}  // namespace
+
+bool AStarParams::IsValid(std::string* why) const {
+  auto fail = [why](const char* text) {
+    if (why != nullptr) *why = text;
+    return false;
+  };
+  if (!(step_m > 0 && step_m <= 10)) return fail("astar.step_m must be in (0, 10]");
+  if (!(cost_weight >= 0 && cost_weight <= 1000)) return fail("astar.cost_weight must be in [0, 1000]");
+  if (!(expansions_max >= 1 && expansions_max <= 100'000'000)) return fail("astar.expansions_max must be in [1, 1e8]");
+  if (!(goal_radius_m >= 0 && goal_radius_m <= 100)) return fail("astar.goal_radius_m must be in [0, 100]");
+  if (!(goal_growth_m > 0 && goal_growth_m <= 100)) return fail("astar.goal_growth_m must be in (0, 100]");
+  if (!(goal_radius_m_max >= goal_radius_m && goal_radius_m_max <= 100)) {
+    return fail("astar.goal_radius_m_max must be in [goal_radius_m, 100]");
+  }
+  if (!(cost_ratio_max >= 1 && cost_ratio_max <= 1000)) return fail("astar.cost_ratio_max must be in [1, 1000]");
+  return true;
+}
+
+const char* PlanFailureName(PlanFailure failure) {
+  switch (failure) {
+    case PlanFailure::kNone: return "none";
+    case PlanFailure::kInvalidParams: return "invalid_params";
+    case PlanFailure::kStartOutsideMap: return "start_outside_map";
+    case PlanFailure::kStartInCollision: return "start_in_collision";
+    case PlanFailure::kNoGoalReachable: return "no_goal_reachable";
+    case PlanFailure::kBudgetSpent: return "budget_spent";
+    case PlanFailure::kCostAboveThreshold: return "cost_above_threshold";
+  }
+  return "unknown";
+}
+
+std::vector<LatticeMove> LatticeMoves(std::int64_t heading, std::int64_t headings, double step_m, double cell_m) {
+  std::vector<LatticeMove> moves;
+  const double bin_rad = 2.0 * kPi / static_cast<double>(headings);
+  const double yaw = 2.0 * kPi * static_cast<double>(heading) / static_cast<double>(headings);
+  for (int dk : {0, -1, 1}) {
+    const double along = yaw + 0.5 * bin_rad * dk;
+    const int dx = static_cast<int>(std::lround(step_m / cell_m * std::cos(along)));
+    const int dy = static_cast<int>(std::lround(step_m / cell_m * std::sin(along)));
+    const double length_m = std::hypot(dx, dy) * cell_m;
+    if (dx == 0 && dy == 0) continue;  // a step shorter than half a cell goes nowhere
+    moves.push_back({dx, dy, dk, length_m});    // forward
+    moves.push_back({-dx, -dy, dk, length_m});  // backward: the vehicle drives either way
+  }
+  return moves;
+}
+
+PlanResult PlanPath(const CSpace& cspace, const Pose2& T_map_start, const Point2& goal_map, const AStarParams& params,
+                    AStarWorkspace* workspace) {
+  AStarWorkspace local;
+  if (workspace == nullptr) workspace = &local;
+  PlanResult result;
+  std::string why;
+  if (!params.IsValid(&why)) return Fail(result, PlanFailure::kInvalidParams, "plan: " + why);
+  Lattice lattice;
+  lattice.cspace = &cspace;
+  for (std::int64_t k = 0; k < cspace.headings; ++k) {
+    lattice.moves.push_back(LatticeMoves(k, cspace.headings, params.step_m, cspace.cell_m));
+  }
+  const int sx = static_cast<int>(std::floor((T_map_start.x_m - cspace.origin_x_m) / cspace.cell_m));
+  const int sy = static_cast<int>(std::floor((T_map_start.y_m - cspace.origin_y_m) / cspace.cell_m));
+  if (!std::isfinite(T_map_start.x_m) || !std::isfinite(T_map_start.y_m) || !cspace.Contains(sx, sy)) {
+    return Fail(result, PlanFailure::kStartOutsideMap, "plan: the start lies outside the map");
+  }
+  const double turns = WrapAngle(T_map_start.yaw_rad) / (2.0 * kPi) * static_cast<double>(cspace.headings);
+  const std::int64_t sk = (static_cast<std::int64_t>(std::lround(turns)) + cspace.headings) % cspace.headings;
+  if (cspace.At(sk, sx, sy) == kInfinite) {
+    return Fail(result, PlanFailure::kStartInCollision,
+                "plan: the start footprint covers an unknown or untraversable cell");
+  }
+  const std::uint32_t start = lattice.Index(sx, sy, sk);
+  const double threshold = params.cost_ratio_max *
+      std::max(params.step_m, std::hypot(goal_map.x_m - T_map_start.x_m, goal_map.y_m - T_map_start.y_m));
+  bool any_budget_spent = false;
+  Search best;
+  double best_radius = 0.0;
+  // Step 5: grow the goal region until a path is cheap enough. Counting steps keeps the
+  // radii exact multiples (no accumulated rounding).
+  for (std::int64_t step = 0;; ++step) {
+    const double radius_m = params.goal_radius_m + static_cast<double>(step) * params.goal_growth_m;
+    if (radius_m > params.goal_radius_m_max + 1e-9) break;
+    Search search = RunSearch(lattice, start, goal_map, radius_m, params, workspace);
+    result.expansions += search.expansions;
+    ++result.searches;
+    any_budget_spent = any_budget_spent || search.budget_spent;
+    if (search.found && (!best.found || search.cost < best.cost)) {
+      best = std::move(search);
+      best_radius = radius_m;
+    }
+    if (best.found && best.cost < threshold) break;
+  }
+  if (best.found) {
+    result.cost = best.cost;
+    result.goal_radius_m = best_radius;
+    for (std::uint32_t index : best.path) {
+      PathState state;
+      lattice.Decode(index, &state.ix, &state.iy, &state.heading);
+      state.x_m = cspace.origin_x_m + (state.ix + 0.5) * cspace.cell_m;
+      state.y_m = cspace.origin_y_m + (state.iy + 0.5) * cspace.cell_m;
+      state.yaw_rad = WrapAngle(2.0 * kPi * static_cast<double>(state.heading) / static_cast<double>(cspace.headings));
+      result.path.push_back(state);
+    }
+    if (best.cost < threshold) {
+      result.ok = true;
+      return result;
+    }
+    return Fail(result, PlanFailure::kCostAboveThreshold, "plan: the cheapest path costs more than the threshold");
+  }
+  if (any_budget_spent) {
+    return Fail(result, PlanFailure::kBudgetSpent,
+                "plan: the expansion budget was spent before any goal region was reached");
+  }
+  return Fail(result, PlanFailure::kNoGoalReachable,
+              "plan: no goal cell is reachable up to goal_radius_m_max: the corridor is unnavigable");
+}
+
+}  // namespace adit::plan
