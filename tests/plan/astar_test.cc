@@ -1,0 +1,225 @@
+// A* against a brute-force Dijkstra over the same lattice (same optimal cost on small
+// C-spaces with costs and obstacles; paths are not compared, the minimiser need not be
+// unique), the path's own cost adds up, the goal region grows when the goal is blocked,
+// and failures name their reason: budget spent, start in collision, start off the map, a
+// wall across the corridor (no goal reachable).
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <vector>
+
+#include "plan/astar.h"
+#include "terrain/terrain_map.h"
+
+namespace adit::plan {
+namespace {
+
+using terrain::Grid2;
+using terrain::kCostBlocked;
+
+// A small vehicle (0.6 x 0.4 m, a 7 x 5 cell kernel) so that a 4 x 3 m map has room.
+VehicleParams SmallVehicle() {
+  VehicleParams vehicle;
+  vehicle.length_m = 0.6;
+  vehicle.width_m = 0.4;
+  return vehicle;
+}
+
+FootprintParams SmallFootprint() {
+  FootprintParams params;
+  params.wheel_width_m = 0.1;
+  return params;
+}
+
+CSpace Build(const Grid2<std::int32_t>& grid) {
+  Outcome<CSpace> cspace = BuildCSpace(grid, SmallFootprint(), SmallVehicle());
+  REQUIRE(cspace.ok());
+  return std::move(cspace).value();
+}
+
+// A 4 x 3 m grid with patterned costs; every `wall_every`-th hash a blocked cell.
+Grid2<std::int32_t> PatternGrid(std::uint32_t seed, std::uint32_t wall_every) {
+  Grid2<std::int32_t> grid(40, 30, 0.1, 0.0, 0.0, 0);
+  for (int iy = 0; iy < grid.height(); ++iy) {
+    for (int ix = 0; ix < grid.width(); ++ix) {
+      const std::uint32_t hash = (static_cast<std::uint32_t>(ix) * 73856093u) ^
+                                 (static_cast<std::uint32_t>(iy) * 19349663u) ^ (seed * 83492791u);
+      grid.At(ix, iy) = static_cast<std::int32_t>(hash % 60);
+      // Walls, but none within 0.6 m of the start (0.55, 0.55) or the goal (3.4, 2.3).
+      const double x = 0.1 * ix + 0.05, y = 0.1 * iy + 0.05;
+      const bool clear = std::hypot(x - 0.55, y - 0.55) < 0.6 || std::hypot(x - 3.4, y - 2.3) < 0.6;
+      if (wall_every > 0 && hash % wall_every == 0 && !clear) grid.At(ix, iy) = kCostBlocked;
+    }
+  }
+  return grid;
+}
+
+double MoveCost(const CSpace& cs, const LatticeMove& move, std::uint32_t c, const AStarParams& params) {
+  return move.length_m * (1.0 + params.cost_weight * static_cast<double>(c) / cs.cost_norm);
+}
+
+// Brute force: Dijkstra from (sx, sy, sk) over every state, then the cheapest goal state.
+double DijkstraCost(const CSpace& cs, int sx, int sy, std::int64_t sk, const Point2& goal, double radius_m,
+                    const AStarParams& params) {
+  const std::int64_t w = cs.width, h = cs.height, k_n = cs.headings;
+  std::vector<double> dist(static_cast<std::size_t>(w * h * k_n), std::numeric_limits<double>::infinity());
+  using Entry = std::pair<double, std::int64_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+  const std::int64_t start = (sk * h + sy) * w + sx;
+  dist[start] = 0.0;
+  queue.push({0.0, start});
+  while (!queue.empty()) {
+    const auto [d, s] = queue.top();
+    queue.pop();
+    if (d > dist[s]) continue;
+    const std::int64_t k = s / (w * h), y = (s % (w * h)) / w, x = s % w;
+    for (const LatticeMove& move : LatticeMoves(k, k_n, params.step_m, cs.cell_m)) {
+      const int nx = static_cast<int>(x) + move.dx, ny = static_cast<int>(y) + move.dy;
+      const std::int64_t nk = (k + move.dk + k_n) % k_n;
+      if (!cs.Contains(nx, ny) || cs.At(nk, nx, ny) == kInfinite) continue;
+      const std::int64_t next = (nk * h + ny) * w + nx;
+      const double nd = d + MoveCost(cs, move, cs.At(nk, nx, ny), params);
+      if (nd < dist[next]) {
+        dist[next] = nd;
+        queue.push({nd, next});
+      }
+    }
+  }
+  double best = std::numeric_limits<double>::infinity();
+  for (std::int64_t s = 0; s < w * h * k_n; ++s) {
+    const double cx = cs.origin_x_m + (s % w + 0.5) * cs.cell_m;
+    const double cy = cs.origin_y_m + ((s % (w * h)) / w + 0.5) * cs.cell_m;
+    if (std::hypot(cx - goal.x_m, cy - goal.y_m) <= radius_m) best = std::min(best, dist[s]);
+  }
+  return best;
+}
+
+AStarParams OneRadius(double radius_m) {
+  AStarParams params;
+  params.goal_radius_m = radius_m;
+  params.goal_radius_m_max = radius_m;
+  params.cost_ratio_max = 1000.0;
+  return params;
+}
+
+// Each step of the path is one lattice move whose costs add up to the result's cost.
+double PathCost(const CSpace& cs, const PlanResult& result, const AStarParams& params) {
+  double cost = 0.0;
+  for (std::size_t i = 1; i < result.path.size(); ++i) {
+    const PathState& a = result.path[i - 1];
+    const PathState& b = result.path[i];
+    bool matched = false;
+    for (const LatticeMove& move : LatticeMoves(a.heading, cs.headings, params.step_m, cs.cell_m)) {
+      if (a.ix + move.dx == b.ix && a.iy + move.dy == b.iy && (a.heading + move.dk + cs.headings) % cs.headings == b.heading) {
+        cost += MoveCost(cs, move, cs.At(b.heading, b.ix, b.iy), params);
+        matched = true;
+        break;
+      }
+    }
+    if (!matched) return -1.0;
+  }
+  return cost;
+}
+
+}  // namespace
+
+TEST_CASE("A* finds the same optimal cost as brute-force Dijkstra on small C-spaces") {
+  int compared = 0;
+  for (std::uint32_t seed = 1; seed <= 8; ++seed) {
+    const CSpace cs = Build(PatternGrid(seed, seed % 2 == 0 ? 61 : 0));
+    const AStarParams params = OneRadius(0.3);
+    const Point2 goal{3.4, 2.3};
+    const int sx = 5, sy = 5;
+    const PlanResult result = PlanPath(cs, Pose2{0.55, 0.55, 0.0}, goal, params);
+    const double oracle = DijkstraCost(cs, sx, sy, 0, goal, 0.3, params);
+    INFO("seed " << seed << ": " << result.why);
+    if (!std::isfinite(oracle)) {  // both must agree there is no path
+      CHECK(result.failure == PlanFailure::kNoGoalReachable);
+      continue;
+    }
+    REQUIRE(result.ok);
+    CHECK(result.cost == Approx(oracle).epsilon(1e-12));
+    CHECK(PathCost(cs, result, params) == Approx(result.cost).epsilon(1e-12));
+    CHECK(result.path.front().ix == sx);
+    CHECK(std::hypot(result.path.back().x_m - goal.x_m, result.path.back().y_m - goal.y_m) <= 0.3);
+    ++compared;
+  }
+  CHECK(compared >= 6);  // at least two with walls
+}
+
+TEST_CASE("a goal blocked at radius r is found after the region grows") {
+  Grid2<std::int32_t> grid(40, 30, 0.1, 0.0, 0.0, 0);
+  for (int iy = 10; iy < 20; ++iy) {
+    for (int ix = 26; ix < 36; ++ix) grid.At(ix, iy) = kCostBlocked;  // a 1 x 1 m block round the goal
+  }
+  const CSpace cs = Build(grid);
+  AStarParams params;
+  params.goal_radius_m = 0.2;
+  params.goal_growth_m = 0.2;
+  params.goal_radius_m_max = 2.0;
+  const PlanResult result = PlanPath(cs, Pose2{0.55, 1.55, 0.0}, Point2{3.1, 1.5}, params);
+  INFO(result.why);
+  REQUIRE(result.ok);
+  CHECK(result.searches > 1);
+  CHECK(result.goal_radius_m > 0.2);
+  // Growing stopped at the first radius that reached a free state: the one before failed.
+  AStarParams smaller = params;
+  smaller.goal_radius_m_max = result.goal_radius_m - 0.1;
+  CHECK(PlanPath(cs, Pose2{0.55, 1.55, 0.0}, Point2{3.1, 1.5}, smaller).failure == PlanFailure::kNoGoalReachable);
+}
+
+TEST_CASE("a path dearer than the threshold grows the goal, and is returned flagged if none is cheaper") {
+  const CSpace cs = Build(PatternGrid(3, 0));
+  AStarParams params = OneRadius(0.3);
+  params.cost_ratio_max = 1.0;  // no lattice path over costly cells is as cheap as the straight line
+  const PlanResult result = PlanPath(cs, Pose2{0.55, 0.55, 0.0}, Point2{3.4, 2.3}, params);
+  CHECK_FALSE(result.ok);
+  CHECK(result.failure == PlanFailure::kCostAboveThreshold);
+  CHECK_FALSE(result.path.empty());
+}
+
+TEST_CASE("failed plans say why") {
+  const CSpace open = Build(Grid2<std::int32_t>(40, 30, 0.1, 0.0, 0.0, 0));
+  SECTION("budget spent") {
+    AStarParams params = OneRadius(0.2);
+    params.expansions_max = 10;
+    const PlanResult result = PlanPath(open, Pose2{0.55, 0.55, 0.0}, Point2{3.4, 2.3}, params);
+    CHECK(result.failure == PlanFailure::kBudgetSpent);
+    CHECK(result.expansions == 10);
+    CHECK(result.why.find("budget") != std::string::npos);
+  }
+  SECTION("start in collision") {
+    const PlanResult result = PlanPath(open, Pose2{0.15, 0.55, 0.0}, Point2{3.4, 2.3}, AStarParams{});
+    CHECK(result.failure == PlanFailure::kStartInCollision);  // the rear overhangs the map
+    CHECK(result.why.find("start") != std::string::npos);
+    CHECK(result.expansions == 0);
+  }
+  SECTION("start outside the map") {
+    const PlanResult result = PlanPath(open, Pose2{-1.0, 0.55, 0.0}, Point2{3.4, 2.3}, AStarParams{});
+    CHECK(result.failure == PlanFailure::kStartOutsideMap);
+  }
+  SECTION("a wall across the corridor: no goal reachable, the corridor is unnavigable") {
+    Grid2<std::int32_t> grid(40, 30, 0.1, 0.0, 0.0, 0);
+    for (int iy = 0; iy < 30; ++iy) grid.At(20, iy) = kCostBlocked;
+    AStarParams params;
+    params.goal_radius_m_max = 1.5;  // a larger region would reach this side of the wall
+    const PlanResult result = PlanPath(Build(grid), Pose2{0.55, 1.55, 0.0}, Point2{3.4, 1.5}, params);
+    CHECK(result.failure == PlanFailure::kNoGoalReachable);
+    CHECK(result.searches == 3);  // radii 0.5, 1.0, 1.5
+    CHECK(std::string(PlanFailureName(result.failure)) == "no_goal_reachable");
+  }
+  SECTION("the same plan twice gives the same path") {
+    const PlanResult a = PlanPath(open, Pose2{0.55, 0.55, 0.0}, Point2{3.4, 2.3}, AStarParams{});
+    const PlanResult b = PlanPath(open, Pose2{0.55, 0.55, 0.0}, Point2{3.4, 2.3}, AStarParams{});
+    REQUIRE(a.ok);
+    CHECK(a.cost == b.cost);
+    CHECK(a.path.size() == b.path.size());
+    CHECK(a.expansions == b.expansions);
+  }
+}
+
+}  // namespace adit::plan
