@@ -130,6 +130,20 @@ Search RunSearch(const Lattice& lattice, std::uint32_t start, const Point2& goal
   return search;
 }
 
+std::vector<PathState> ToPathStates(const Lattice& lattice, const std::vector<std::uint32_t>& indices) {
+  const CSpace& cs = *lattice.cspace;
+  std::vector<PathState> path;
+  for (std::uint32_t index : indices) {
+    PathState state;
+    lattice.Decode(index, &state.ix, &state.iy, &state.heading);
+    state.x_m = cs.origin_x_m + (state.ix + 0.5) * cs.cell_m;
+    state.y_m = cs.origin_y_m + (state.iy + 0.5) * cs.cell_m;
+    state.yaw_rad = WrapAngle(2.0 * kPi * static_cast<double>(state.heading) / static_cast<double>(cs.headings));
+    path.push_back(state);
+  }
+  return path;
+}
+
 PlanResult Fail(PlanResult result, PlanFailure failure, const std::string& why) {
   result.ok = false;
   result.failure = failure;
@@ -192,6 +206,13 @@ PlanResult PlanPath(const CSpace& cspace, const Pose2& T_map_start, const Point2
   PlanResult result;
   std::string why;
   if (!params.IsValid(&why)) return Fail(result, PlanFailure::kInvalidParams, "plan: " + why);
+  if (!std::isfinite(goal_map.x_m) || !std::isfinite(goal_map.y_m)) {
+    return Fail(result, PlanFailure::kInvalidParams, "plan: the goal is not finite");
+  }
+  // State indices are 32-bit (and the workspace 16 B per state): bound the lattice.
+  if (static_cast<double>(cspace.headings) * cspace.width * cspace.height > 2e9) {
+    return Fail(result, PlanFailure::kInvalidParams, "plan: the C-space has more than 2e9 states");
+  }
   Lattice lattice;
   lattice.cspace = &cspace;
   for (std::int64_t k = 0; k < cspace.headings; ++k) {
@@ -232,14 +253,7 @@ PlanResult PlanPath(const CSpace& cspace, const Pose2& T_map_start, const Point2
   if (best.found) {
     result.cost = best.cost;
     result.goal_radius_m = best_radius;
-    for (std::uint32_t index : best.path) {
-      PathState state;
-      lattice.Decode(index, &state.ix, &state.iy, &state.heading);
-      state.x_m = cspace.origin_x_m + (state.ix + 0.5) * cspace.cell_m;
-      state.y_m = cspace.origin_y_m + (state.iy + 0.5) * cspace.cell_m;
-      state.yaw_rad = WrapAngle(2.0 * kPi * static_cast<double>(state.heading) / static_cast<double>(cspace.headings));
-      result.path.push_back(state);
-    }
+    result.path = ToPathStates(lattice, best.path);
     if (best.cost < threshold) {
       result.ok = true;
       return result;

@@ -50,8 +50,9 @@ Outcome<CSpace> BuildCSpace(const terrain::Grid2<std::int32_t>& cost_grid, const
     cells_max = std::max<std::uint64_t>(cells_max, kernel.cells.size());
     pad = std::max(pad, kernel.radius_cells);
   }
-  std::uint64_t cost_max = 0;
-  for (std::size_t c = 0; c < cost_grid.size(); ++c) cost_max = std::max<std::int64_t>(cost_max, cost_grid[c]);
+  std::int32_t cost_max_cell = 0;
+  for (std::size_t c = 0; c < cost_grid.size(); ++c) cost_max_cell = std::max(cost_max_cell, cost_grid[c]);
+  const std::uint64_t cost_max = static_cast<std::uint64_t>(cost_max_cell);
   // Step 2, and the bounds that keep every sum of step 4 exact in 32 bits.
   const std::uint64_t blocked = cells_max * cost_max + 1;
   const std::uint64_t finite_max = static_cast<std::uint64_t>(params.wheel_weight) * cells_max * cost_max;

@@ -12,6 +12,7 @@
 #include <queue>
 #include <vector>
 
+#include "base/params.h"
 #include "plan/astar.h"
 #include "terrain/terrain_map.h"
 
@@ -220,6 +221,31 @@ TEST_CASE("failed plans say why") {
     CHECK(a.path.size() == b.path.size());
     CHECK(a.expansions == b.expansions);
   }
+}
+
+}  // namespace adit::plan
+
+namespace adit::plan {
+
+TEST_CASE("plan params: defaults are valid, every field is described, bad values say why") {
+  AStarParams params;
+  std::string why;
+  CHECK(params.IsValid(&why));
+  const ParamGroup group = DescribeParams(params, "astar");
+  CHECK(group.fields.size() == 7);
+  FootprintParams footprint;
+  CHECK(DescribeParams(footprint, "footprint").fields.size() == 4);
+  params.goal_radius_m_max = 0.1;  // below goal_radius_m
+  CHECK_FALSE(params.IsValid(&why));
+  CHECK(why.find("goal_radius_m_max") != std::string::npos);
+  params = AStarParams{};
+  params.expansions_max = 0;
+  CHECK_FALSE(params.IsValid(&why));
+  const CSpace open = Build(Grid2<std::int32_t>(40, 30, 0.1, 0.0, 0.0, 0));
+  const PlanResult bad = PlanPath(open, Pose2{0.55, 0.55, 0.0}, Point2{0.0, 0.0}, params);
+  CHECK(bad.failure == PlanFailure::kInvalidParams);
+  const PlanResult nan_goal = PlanPath(open, Pose2{0.55, 0.55, 0.0}, Point2{std::nan(""), 0.0}, AStarParams{});
+  CHECK(nan_goal.failure == PlanFailure::kInvalidParams);
 }
 
 }  // namespace adit::plan

@@ -8,6 +8,7 @@
 #include <limits>
 #include <vector>
 
+#include "base/params.h"
 #include "terrain/terrain_map.h"
 
 namespace adit::terrain {
@@ -157,6 +158,24 @@ TEST_CASE("the default map is 20 x 20 m at 0.1 m and the grid maps points to cel
   CHECK(map.cells.CellOf(-10.0, 9.99, &ix, &iy));
   CHECK(ix == 0);
   CHECK(iy == 199);
+}
+
+}  // namespace adit::terrain
+
+namespace adit::terrain {
+
+TEST_CASE("terrain params: defaults are valid, every field is described, bad values say why") {
+  TerrainParams params;
+  std::string why;
+  CHECK(params.IsValid(&why));
+  CHECK(DescribeParams(params, "terrain").fields.size() == 10);
+  params.step_m_max = 0.0;
+  CHECK_FALSE(params.IsValid(&why));
+  CHECK(why.find("step_m_max") != std::string::npos);
+  params = TerrainParams{};
+  params.size_x_m = 3000.0;  // 30 000 x 200 cells
+  CHECK_FALSE(params.IsValid(&why));
+  CHECK(why.find("cells_max") != std::string::npos);
 }
 
 }  // namespace adit::terrain
