@@ -11,6 +11,7 @@ add_library(adit_slam STATIC
   pose_graph.cc
   pose_graph_io.cc
   pose_graph_optimizer.cc
+  robust_optimizer.cc
   relations_eval.cc
   slam2d.cc
   sparse_cholesky.cc

@@ -10,3 +10,9 @@ if(Ceres_FOUND)
 else()
   message(STATUS "Ceres not found: slam_bench (adit vs Ceres) is not built")
 endif()
+
+# Robustness to false loop closures (Vertigo protocol on Manhattan): an evaluation run by
+# hand, not a Google benchmark; figures in docs/results.md.
+add_executable(robust_eval ${CMAKE_CURRENT_LIST_DIR}/robust_eval.cc)
+target_link_libraries(robust_eval PRIVATE adit_slam adit_sim)
+target_compile_definitions(robust_eval PRIVATE ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -12,3 +12,7 @@ adit_add_test(slam2d_test
   relations_eval_test.cc
   slam2d_test.cc
   LIBS adit_slam)
+# Robust optimisation (Dynamic Covariance Scaling) against false loop closures.
+adit_add_test(robust_optimizer_test
+  robust_optimizer_test.cc
+  LIBS adit_slam)

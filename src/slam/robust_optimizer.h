@@ -1,0 +1,60 @@
+// Pose graph optimisation that survives false loop closures: Dynamic Covariance Scaling
+// (Agarwal, Tipaldi, Spinello, Stachniss, Burgard, "Robust map optimization using dynamic
+// covariance scaling", ICRA 2013) as iteratively reweighted least squares around the
+// Levenberg-Marquardt solver (slam/pose_graph_optimizer.h).
+//
+// Steps (numbers cited in the code):
+//   1. Odometry edges (|to - from| == 1) are trusted; every other edge is a loop closure.
+//   2. Optimise with every loop edge at its full information.
+//   3. For each loop edge, at the current poses, chi2_e = e^T Omega e and the DCS scale
+//      s = min(1, 2 phi / (phi + chi2_e)); the edge's information becomes s^2 Omega
+//      (DCS eq. (7): the closed-form minimiser of the switchable-constraints cost).
+//   4. Re-optimise from the current poses; repeat 3-4 until no scale changes by more than
+//      scale_tolerance, at most reweightings_max times.
+//   5. A loop closure is accepted when, at the final poses, its unscaled chi2_e is at most
+//      accept_chi2 (default: the 99 % quantile of chi2 with 3 degrees of freedom).
+// Everything is deterministic: edges in file order, no randomness.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "base/error.h"
+#include "slam/pose_graph.h"
+#include "slam/pose_graph_optimizer.h"
+
+namespace adit::slam {
+
+struct RobustParams {
+  double phi = 1.0;                  // DCS's free parameter; 1 is the paper's recommendation
+  std::int64_t reweightings_max = 10;  // bound on re-optimisations (step 4)
+  double scale_tolerance = 1e-3;     // weights this stable end the reweighting
+  double accept_chi2 = 11.345;       // chi2(0.99, 3 dof): a loop edge consistent with the map
+
+  template <class V>
+  void VisitFields(V& v) {
+    v.Field("phi", phi, "", "DCS parameter: loop edges with chi2 above phi are down-weighted");
+    v.Field("reweightings_max", reweightings_max, "", "re-optimisations with updated weights at most");
+    v.Field("scale_tolerance", scale_tolerance, "", "stop reweighting when no scale moves more than this");
+    v.Field("accept_chi2", accept_chi2, "", "a loop edge whose final chi2 is at most this is accepted");
+  }
+  bool IsValid(std::string* why) const;
+};
+
+struct RobustResult {
+  OptimizeResult optimized;         // the last LM run (its graph carries the final poses)
+  std::vector<double> loop_scale;   // per edge: the final DCS scale s (1 for odometry edges)
+  std::vector<bool> loop_accepted;  // per edge: true for odometry edges and accepted loops
+  std::int64_t reweightings = 0;
+  std::int64_t loops = 0;
+  std::int64_t loops_accepted = 0;
+};
+
+bool IsLoopEdge(const GraphEdge& edge);
+
+// Steps 1-5. Errors as OptimizePoseGraph's.
+Outcome<RobustResult> OptimizeRobust(const PoseGraph& graph, const OptimizerParams& optimizer,
+                                     const RobustParams& params);
+
+}  // namespace adit::slam
