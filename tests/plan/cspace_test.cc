@@ -42,7 +42,7 @@ TEST_CASE("every C-space cell equals the brute-force sum under its kernel") {
   Grid2<std::int32_t> grid = FlatGrid(48, 40);
   for (int iy = 0; iy < grid.height(); ++iy) {
     for (int ix = 0; ix < grid.width(); ++ix) {
-      const std::uint32_t hash = static_cast<std::uint32_t>(ix * 73856093) ^ static_cast<std::uint32_t>(iy * 19349663);
+      const std::uint32_t hash = (static_cast<std::uint32_t>(ix) * 73856093u) ^ (static_cast<std::uint32_t>(iy) * 19349663u);
       grid.At(ix, iy) = static_cast<std::int32_t>(hash % 101);
       if (hash % 1009 == 0) grid.At(ix, iy) = kCostBlocked;
     }
