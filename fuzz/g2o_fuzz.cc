@@ -12,32 +12,19 @@
 #include <string>
 #include <string_view>
 
+#include "text_error_checks.h"
 #include "slam/pose_graph_io.h"
 
 namespace {
 
 constexpr const char* kName = "fuzz.g2o";
 
-[[noreturn]] void Fail(const std::string& why) {
-  std::fprintf(stderr, "g2o_fuzz invariant broken: %s\n", why.c_str());
-  std::abort();
-}
+[[noreturn]] void Fail(const std::string& why) { adit::fuzz::Fail("g2o_fuzz", why); }
 
-std::int64_t CountLines(std::string_view text) {
-  std::int64_t lines = 0;
-  for (char c : text) lines += c == '\n';
-  return lines + (!text.empty() && text.back() != '\n');
-}
+using adit::fuzz::CountLines;
 
 void CheckError(const adit::Error& error, std::string_view text) {
-  const std::string prefix = std::string(kName) + ":";
-  const std::string& m = error.message;
-  if (m.rfind(prefix, 0) != 0) Fail("error without the name: " + m);
-  std::size_t i = prefix.size();
-  std::int64_t line = 0;
-  while (i < m.size() && m[i] >= '0' && m[i] <= '9' && line < (std::int64_t{1} << 40)) line = line * 10 + (m[i++] - '0');
-  if (i == prefix.size() || i >= m.size() || m[i] != ':') Fail("error without a line number: " + m);
-  if (line < 1 || line > CountLines(text)) Fail("error with a line number out of the text: " + m);
+  adit::fuzz::CheckLineError("g2o_fuzz", kName, error, text);
 }
 
 bool Finite(const adit::slam::GraphPose& pose) {
