@@ -13,7 +13,7 @@ mkdir -p build out
 echo "== building adit (build/gcc-release)"
 CXX=g++ bash ci/build.sh gcc-release -DCMAKE_BUILD_TYPE=Release
 adit=build/gcc-release/src/cli/adit
-input=${1:-$(ls fixtures/logs/*.bag 2>/dev/null | head -n 1)}
+input=${1:-fixtures/logs/intel-first60s.bag}
 echo "== adit import $input --out out/main.adit"
 "$adit" import "$input" --out out/main.adit
 echo "== adit log check out/main.adit"

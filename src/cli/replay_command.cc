@@ -71,7 +71,10 @@ class Progress {
   Progress(std::size_t total_bytes, bool quiet) : total_bytes_(total_bytes), quiet_(quiet) {}
   void Update(std::int64_t frames, std::size_t bytes_done, const StepOutput& out) {
     if (quiet_ || total_bytes_ == 0) return;
-    if (frames == 1) first_us_ = out.time_us;
+    if (!started_) {
+      started_ = true;
+      first_us_ = out.time_us;
+    }
     const int percent = static_cast<int>(100.0 * static_cast<double>(bytes_done) / static_cast<double>(total_bytes_));
     if (percent < next_percent_) return;
     next_percent_ = percent + 10;
@@ -88,6 +91,7 @@ class Progress {
   bool quiet_;
   int next_percent_ = 0;
   TimeUs first_us_ = 0;
+  bool started_ = false;
 };
 
 }  // namespace
