@@ -100,6 +100,9 @@ shopt -s nullglob
 if [ "${GOLDEN_CASES:-all}" != "logs" ]; then
   for scenario in fixtures/scenarios/*.yaml; do
     name=$(basename "$scenario" .yaml)
+    # GOLDEN_SKIP: scenario names left out of this run (the Debug build skips the long
+    # Mathies mission; the Release builds pin its bytes).
+    case " ${GOLDEN_SKIP:-} " in *" $name "*) echo "skip $name (GOLDEN_SKIP)"; continue ;; esac
     cases=$((cases + 1))
     run_scenario "$scenario" "$work/a/$name"
     run_scenario "$scenario" "$work/b/$name"

@@ -41,4 +41,9 @@ endif()
 if(ADIT_ROSBAG)
   add_test(NAME golden COMMAND bash ${PROJECT_SOURCE_DIR}/ci/golden.sh $<TARGET_FILE:adit>
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # At -O0 the 1250 s Mathies mission takes minutes twice over; the Release builds (g++ and
+  # clang++) compare its bytes, and Debug still runs every other case.
+  if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+    set_tests_properties(golden PROPERTIES ENVIRONMENT "GOLDEN_SKIP=mathies")
+  endif()
 endif()
