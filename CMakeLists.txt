@@ -43,11 +43,20 @@ add_subdirectory(src/slam)
 add_subdirectory(src/terrain)
 add_subdirectory(src/plan)
 include(src/slam/scan_matching.cmake)  # adit_scan_matching: its own library, see the file
+# Issue 4/6 parts with their own library file (see each file).
+include(src/slam/data_association.cmake OPTIONAL)
+include(src/slam/vertical_slam.cmake OPTIONAL)
 add_subdirectory(src/control)
 add_subdirectory(src/mission)
 add_subdirectory(src/core)
 add_subdirectory(src/sim)
 add_subdirectory(src/run)
+# 3-D maps and pictures (issue 6): volumetric map and mesh, then the raster and OSMesa views.
+foreach(dir mapping render)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/src/${dir}/CMakeLists.txt)
+    add_subdirectory(src/${dir})
+  endif()
+endforeach()
 add_subdirectory(src/cli)
 
 if(ADIT_TESTS)

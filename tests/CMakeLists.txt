@@ -15,7 +15,7 @@ function(adit_add_test name)
   catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TEST_PREFIX "${name}:")
 endfunction()
 
-foreach(layer base io import rosbag slam terrain plan control mission core sim run cli)
+foreach(layer base io import rosbag slam terrain plan control mission core sim run mapping render cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     # A layer's tests build only when its library does (rosbag is optional).
     if(NOT layer STREQUAL "cli" AND NOT TARGET adit_${layer})
@@ -26,6 +26,8 @@ foreach(layer base io import rosbag slam terrain plan control mission core sim r
 endforeach()
 
 include(slam/scan_matching_tests.cmake)
+include(slam/data_association_tests.cmake OPTIONAL)
+include(slam/vertical_slam_tests.cmake OPTIONAL)
 
 # Benchmarks are built (so they keep compiling) but never run as tests: they are run by
 # hand and their figures go to docs/benchmarks.md.
@@ -34,6 +36,9 @@ if(ADIT_BENCH)
   add_subdirectory(bench)
   foreach(part sim scan_matching slam plan)
     include(bench/${part}.cmake)
+  endforeach()
+  foreach(part data_association vertical_slam mapping render)
+    include(bench/${part}.cmake OPTIONAL)
   endforeach()
 endif()
 
