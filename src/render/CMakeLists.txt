@@ -1,0 +1,26 @@
+# Pictures (issue 6): the CPU raster of 2-D maps (golden-testable bytes), OSMesa views of
+# clouds and meshes (osmesa_context.cc is the only file with GL headers), the PLY and PGM
+# readers `adit render` uses, and the mission report.
+add_library(adit_render STATIC
+  camera.cc
+  chart.cc
+  map_raster.cc
+  osmesa_context.cc
+  overlay.cc
+  pgm_reader.cc
+  ply_reader.cc
+  png_rgb.cc
+  report.cc
+  report_io.cc
+  scene.cc
+  sha256.cc
+  tiny_font.cc
+  trace_digest.cc
+  view_render.cc
+)
+find_package(PNG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+target_link_libraries(adit_render
+  PUBLIC adit_io adit_terrain adit_plan Eigen3::Eigen
+  PRIVATE PNG::PNG PkgConfig::OSMESA)
