@@ -1,0 +1,323 @@
+#include "slam/data_association_tree.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <utility>
+
+#include <Eigen/Cholesky>
+
+#include "base/check.h"
+#include "base/pose2.h"
+
+namespace adit::slam {
+namespace {
+
+Pose2 ToPose2(const GraphPose& p) { return Pose2{p.x_m, p.y_m, p.yaw_rad}; }
+
+bool Finite(const GraphPose& p) { return std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.yaw_rad); }
+
+// Why an edge cannot be a constraint of a graph with `vertices` vertices; empty when it can.
+std::string EdgeProblem(const GraphEdge& edge, std::int64_t vertices) {
+  if (edge.from < 0 || edge.from >= vertices || edge.to < 0 || edge.to >= vertices) {
+    return "names a vertex outside the base graph (" + std::to_string(edge.from) + " -> " +
+           std::to_string(edge.to) + ", " + std::to_string(vertices) + " vertices)";
+  }
+  if (edge.from == edge.to) return "is a self-loop (carries no relative information)";
+  if (!Finite(edge.T_a_b) || !edge.information.allFinite()) return "has a non-finite number";
+  if (!edge.information.isApprox(edge.information.transpose(), 1e-9)) return "has a non-symmetric information";
+  if (Eigen::LLT<Matrix3>(edge.information).info() != Eigen::Success) {
+    return "has an information matrix that is not positive definite";
+  }
+  return "";
+}
+
+}  // namespace
+
+OptimizerParams DataAssociationParams::WarmOptimizerParams() {
+  OptimizerParams params;
+  params.iterations_max = 10;
+  // Converged when a step gains under 1e-4 of chi2: ~0.6 on Manhattan's 6e3, well below the
+  // 11.3 of the null test; each solve starts at the parent's optimum, so 2-4 steps suffice.
+  params.chi2_relative_decrease_min = 1e-4;
+  params.step_relative_min = 1e-9;
+  return params;
+}
+
+bool DataAssociationParams::IsValid(std::string* why) const {
+  const auto fail = [why](const char* text) {
+    if (why != nullptr) *why = text;
+    return false;
+  };
+  if (!(null_log_prob <= 0.0) || !std::isfinite(null_log_prob)) return fail("null_log_prob must be finite and <= 0");
+  if (backtrack_window < 0) return fail("backtrack_window must be >= 0");
+  if (expansions_per_decision_max < 0) return fail("expansions_per_decision_max must be >= 0");
+  if (expansions_max < 0) return fail("expansions_max must be >= 0");
+  if (lm_iterations_max < 0) return fail("lm_iterations_max must be >= 0");
+  std::string optimizer_why;
+  if (!optimizer.IsValid(&optimizer_why)) {
+    if (why != nullptr) *why = "optimizer: " + optimizer_why;
+    return false;
+  }
+  return true;
+}
+
+DataAssociationTree::DataAssociationTree(PoseGraph base, const DataAssociationParams& params)
+    : base_(std::move(base)), params_(params) {}
+
+namespace {
+
+// Per vertex v > 0, its one base edge to an earlier vertex, when the base is such a tree
+// (an odometry chain); else empty (no growing-map mode).
+std::vector<std::int64_t> OdometryTreeParents(const PoseGraph& base) {
+  const auto n = static_cast<std::int64_t>(base.vertices.size());
+  if (static_cast<std::int64_t>(base.edges.size()) != n - 1) return {};
+  std::vector<std::int64_t> parent(static_cast<std::size_t>(n), -1);
+  for (const GraphEdge& edge : base.edges) {
+    const std::int64_t later = std::max(edge.from, edge.to);
+    const std::int64_t earlier = std::min(edge.from, edge.to);
+    if (earlier == later || parent[later] >= 0) return {};
+    parent[later] = earlier;
+  }
+  for (std::int64_t v = 1; v < n; ++v) {
+    if (parent[v] < 0) return {};
+  }
+  return parent;
+}
+
+}  // namespace
+
+Outcome<DataAssociationTree> DataAssociationTree::Create(const PoseGraph& base, const DataAssociationParams& params) {
+  std::string why;
+  if (!params.IsValid(&why)) return Error{"data association params: " + why};
+  Outcome<OptimizeResult> root = OptimizePoseGraph(base, OptimizerParams{});
+  if (!root.ok()) return Error{"data association base graph: " + root.error().message};
+  DataAssociationTree tree(root.value().graph, params);
+  tree.tree_parent_ = OdometryTreeParents(base);
+  Node node;
+  node.active = tree.tree_parent_.empty() ? static_cast<std::int64_t>(base.vertices.size()) : 1;
+  node.chi2 = tree.tree_parent_.empty() ? root.value().chi2_final : 0.0;
+  node.log_likelihood = -0.5 * node.chi2;
+  for (std::int64_t v = 0; v < node.active; ++v) node.poses.push_back(root.value().graph.vertices[v].T_world_vertex);
+  tree.nodes_.push_back(std::move(node));
+  tree.stats_.nodes = 1;
+  tree.stats_.solves = 1;
+  tree.stats_.lm_iterations = root.value().iterations;
+  return tree;
+}
+
+bool DataAssociationTree::BudgetLeft() const {
+  return stats_.expansions < params_.expansions_max && stats_.lm_iterations < params_.lm_iterations_max;
+}
+
+// Vertices needed by decision k: up to the highest one it names (the whole graph without
+// the growing-map mode).
+std::int64_t DataAssociationTree::Required(std::int64_t decision) const {
+  if (tree_parent_.empty()) return static_cast<std::int64_t>(base_.vertices.size());
+  std::int64_t required = 2;
+  for (const AssociationAlternative& alternative : decisions_[decision].alternatives) {
+    for (const GraphEdge& edge : alternative.edges) required = std::max(required, std::max(edge.from, edge.to) + 1);
+  }
+  return required;
+}
+
+// Places vertices poses->size() .. active-1 after their odometry parents, with the base
+// optimum's relative poses: their base edges then have zero residual.
+void DataAssociationTree::Extend(std::vector<GraphPose>* poses, std::int64_t active) const {
+  for (auto v = static_cast<std::int64_t>(poses->size()); v < active; ++v) {
+    const std::int64_t u = tree_parent_[v];
+    const Pose2 T_u_v = Between(ToPose2(base_.vertices[u].T_world_vertex), ToPose2(base_.vertices[v].T_world_vertex));
+    const Pose2 T_world_v = ToPose2((*poses)[u]) * T_u_v;
+    poses->push_back(GraphPose{T_world_v.x_m, T_world_v.y_m, T_world_v.yaw_rad});
+  }
+}
+
+// Vertices 0..active-1 at `poses`, their base edges, and the edges chosen on the path from
+// the root to `chain`.
+PoseGraph DataAssociationTree::GraphOf(std::int64_t chain, std::int64_t active,
+                                       const std::vector<GraphPose>& poses) const {
+  std::vector<std::pair<std::int64_t, std::int64_t>> choices;  // (decision, choice), leaf first
+  for (std::int64_t n = chain; nodes_[n].parent >= 0; n = nodes_[n].parent) {
+    if (nodes_[n].choice != kNullChoice) choices.emplace_back(nodes_[n].depth - 1, nodes_[n].choice);
+  }
+  ADIT_CHECK(static_cast<std::int64_t>(poses.size()) == active);
+  PoseGraph graph;
+  graph.has_initial_poses = true;
+  for (std::int64_t v = 0; v < active; ++v) graph.vertices.push_back(GraphVertex{base_.vertices[v].id, poses[v]});
+  for (const GraphEdge& edge : base_.edges) {
+    if (edge.from < active && edge.to < active) graph.edges.push_back(edge);
+  }
+  for (auto it = choices.rbegin(); it != choices.rend(); ++it) {  // decision order: root to leaf
+    const AssociationAlternative& alternative = decisions_[it->first].alternatives[it->second];
+    graph.edges.insert(graph.edges.end(), alternative.edges.begin(), alternative.edges.end());
+  }
+  return graph;
+}
+
+// One child of `parent`: the null needs no solve; an alternative is a warm LM re-solve from
+// the parent's optimum with its edges added.
+std::int64_t DataAssociationTree::Evaluate(std::int64_t parent, std::int64_t choice) {
+  Node child;
+  child.parent = parent;
+  child.depth = nodes_[parent].depth + 1;
+  child.choice = choice;
+  child.active = std::max(nodes_[parent].active, Required(child.depth - 1));
+  std::vector<GraphPose> start = nodes_[parent].poses;
+  Extend(&start, child.active);  // zero chi2 on the new odometry edges: the parent's chi2 holds
+  if (choice == kNullChoice) {
+    child.chi2 = nodes_[parent].chi2;
+    child.poses = std::move(start);
+    child.log_prob_sum = nodes_[parent].log_prob_sum + params_.null_log_prob;
+  } else {
+    const AssociationAlternative& alternative = decisions_[child.depth - 1].alternatives[choice];
+    PoseGraph graph = GraphOf(parent, child.active, start);
+    graph.edges.insert(graph.edges.end(), alternative.edges.begin(), alternative.edges.end());
+    Outcome<OptimizeResult> solved = OptimizePoseGraph(graph, params_.optimizer);
+    ++stats_.solves;
+    child.log_prob_sum = nodes_[parent].log_prob_sum + alternative.match_log_prob;
+    if (solved.ok()) {
+      stats_.lm_iterations += solved.value().iterations;
+      child.chi2 = solved.value().chi2_final;
+      for (const GraphVertex& vertex : solved.value().graph.vertices) child.poses.push_back(vertex.T_world_vertex);
+    } else {
+      // A system CHOLMOD cannot factorise even damped: this child is impossible, not a crash.
+      child.chi2 = std::numeric_limits<double>::infinity();
+      child.poses = std::move(start);
+    }
+  }
+  child.log_likelihood = -0.5 * child.chi2 + child.log_prob_sum;
+  nodes_.push_back(std::move(child));
+  ++stats_.nodes;
+  return static_cast<std::int64_t>(nodes_.size()) - 1;
+}
+
+void DataAssociationTree::Retire(std::int64_t node) {
+  nodes_[node].alive = false;
+  std::vector<GraphPose>().swap(nodes_[node].poses);
+}
+
+// Expands `node` one decision at a time, following the best child, down to the current
+// depth; its other children join the frontier. With a current leaf to beat (node is not the
+// current leaf), stops -- returning -1 and leaving the branch in the frontier -- as soon as
+// the branch falls to or below it (step 2) or the budget is spent.
+std::int64_t DataAssociationTree::ExpandGreedy(std::int64_t node) {
+  const bool is_current = node == current_;
+  const auto target = static_cast<std::int64_t>(decisions_.size());
+  while (nodes_[node].depth < target) {
+    if (!BudgetLeft() && !is_current) {
+      frontier_.push_back(node);
+      return -1;
+    }
+    ++stats_.expansions;
+    const std::int64_t decision = nodes_[node].depth;
+    std::int64_t best = Evaluate(node, kNullChoice);  // created first: wins exact ties
+    const auto alternatives = static_cast<std::int64_t>(decisions_[decision].alternatives.size());
+    std::vector<std::int64_t> children = {best};
+    for (std::int64_t a = 0; a < alternatives; ++a) children.push_back(Evaluate(node, a));
+    for (const std::int64_t child : children) {
+      if (nodes_[child].log_likelihood > nodes_[best].log_likelihood) best = child;  // ties: lower index
+    }
+    for (const std::int64_t child : children) {
+      if (child != best) frontier_.push_back(child);
+    }
+    Retire(node);
+    node = best;
+    if (!is_current && nodes_[node].log_likelihood <= nodes_[current_].log_likelihood) {
+      frontier_.push_back(node);
+      return -1;
+    }
+  }
+  return node;
+}
+
+// The alive frontier node with the highest log-likelihood (ties: lowest index), after
+// dropping those that would revise a decision outside the window; -1 when none is left.
+std::int64_t DataAssociationTree::BestFrontier() {
+  const auto depth = static_cast<std::int64_t>(decisions_.size());
+  std::vector<std::int64_t> kept;
+  kept.reserve(frontier_.size());
+  for (const std::int64_t node : frontier_) {
+    if (depth - nodes_[node].depth >= params_.backtrack_window) {
+      Retire(node);
+      ++stats_.dropped;
+    } else {
+      kept.push_back(node);
+    }
+  }
+  frontier_ = std::move(kept);
+  std::int64_t best = -1;
+  for (const std::int64_t node : frontier_) {
+    if (best < 0 || nodes_[node].log_likelihood > nodes_[best].log_likelihood ||
+        (nodes_[node].log_likelihood == nodes_[best].log_likelihood && node < best)) {
+      best = node;
+    }
+  }
+  return best;
+}
+
+// Step 2 within the budget of step 3.
+void DataAssociationTree::Backtrack() {
+  for (std::int64_t expansions = 0; expansions < params_.expansions_per_decision_max; ++expansions) {
+    const std::int64_t candidate = BestFrontier();
+    if (candidate < 0 || nodes_[candidate].log_likelihood <= nodes_[current_].log_likelihood) return;
+    if (!BudgetLeft()) {
+      stats_.budget_exhausted = true;
+      return;
+    }
+    frontier_.erase(std::find(frontier_.begin(), frontier_.end(), candidate));
+    ++stats_.backtrack_expansions;
+    const std::int64_t leaf = ExpandGreedy(candidate);
+    if (leaf >= 0) {
+      frontier_.push_back(current_);
+      current_ = leaf;
+      ++stats_.switches;
+    }
+  }
+}
+
+Status DataAssociationTree::AddDecision(const AssociationDecision& decision) {
+  const auto index = static_cast<std::int64_t>(decisions_.size());
+  const auto vertices = static_cast<std::int64_t>(base_.vertices.size());
+  for (std::size_t a = 0; a < decision.alternatives.size(); ++a) {
+    const AssociationAlternative& alternative = decision.alternatives[a];
+    const std::string where = "decision " + std::to_string(index) + " alternative " + std::to_string(a);
+    if (!(alternative.match_log_prob <= 0.0) || !std::isfinite(alternative.match_log_prob)) {
+      return Error{where + ": match_log_prob must be finite and <= 0"};
+    }
+    for (std::size_t e = 0; e < alternative.edges.size(); ++e) {
+      const std::string problem = EdgeProblem(alternative.edges[e], vertices);
+      if (!problem.empty()) return Error{where + " edge " + std::to_string(e) + " " + problem};
+    }
+  }
+  decisions_.push_back(decision);
+  ++stats_.decisions;
+  if (!BudgetLeft()) {  // step 3: spent -- no constraint, no solve
+    stats_.budget_exhausted = true;
+    const std::int64_t null_child = Evaluate(current_, kNullChoice);
+    Retire(current_);
+    current_ = null_child;
+    return std::nullopt;
+  }
+  current_ = ExpandGreedy(current_);  // step 1
+  Backtrack();                        // step 2
+  return std::nullopt;
+}
+
+std::vector<std::int64_t> DataAssociationTree::Choices() const {
+  std::vector<std::int64_t> choices(static_cast<std::size_t>(nodes_[current_].depth), kNullChoice);
+  for (std::int64_t n = current_; nodes_[n].parent >= 0; n = nodes_[n].parent) {
+    choices[static_cast<std::size_t>(nodes_[n].depth - 1)] = nodes_[n].choice;
+  }
+  return choices;
+}
+
+PoseGraph DataAssociationTree::Graph() const {
+  std::vector<GraphPose> poses = nodes_[current_].poses;
+  const auto all = static_cast<std::int64_t>(base_.vertices.size());
+  if (!tree_parent_.empty()) Extend(&poses, all);
+  return GraphOf(current_, all, poses);
+}
+double DataAssociationTree::LogLikelihood() const { return nodes_[current_].log_likelihood; }
+double DataAssociationTree::Chi2() const { return nodes_[current_].chi2; }
+
+}  // namespace adit::slam

@@ -1,0 +1,164 @@
+// Lazy data association for loop closures: a search of the data-association tree that
+// follows the locally best choice and revises past choices when the map's likelihood says
+// so. After Thrun et al., "A system for volumetric robotic mapping of abandoned mines"
+// (Groundhog, ICRA 2003), sec. 4, and Haehnel, Burgard, Wegbreit, Thrun, "Towards lazy data
+// association in SLAM" (ISRR 2003). docs/data-association.md has the model and the figures.
+//
+// Model. Decisions arrive in order (one per new local map that overlaps an earlier one, or
+// one per loop edge of a g2o file). Decision k has alternatives a, b, ... -- each a set of
+// loop edges (usually one: a relative pose with its information) and a matching
+// log-probability <= 0 -- plus "no constraint", whose log-probability is
+// params.null_log_prob <= 0. A tree node at depth k fixes a choice for decisions 1..k; its
+// log-likelihood is
+//     L(node) = -1/2 chi2(base graph + chosen edges, optimised) + sum of chosen log-probs,
+// i.e. the sum of the log Gaussian potentials at the optimum (normalisers dropped: they are
+// the same for every node that accepts the same edges) plus the matching terms.
+//
+// Bound. Adding edges can only raise the optimal chi2, every log-probability is <= 0 and
+// so is the null's: L never rises from a node to its children, so a node's L bounds every
+// leaf below it. It holds exactly when each optimisation reaches the global optimum; with
+// the per-solve iteration cap and LM's local minima it is approximate (a child's chi2 may
+// be over-estimated; then the null wins where an edge should, never the reverse).
+//
+// Search, per decision (AddDecision):
+//   1. Expand the current leaf: evaluate every child (warm-started LM from the leaf's poses;
+//      the null child needs no solve) and follow the best; the others join the frontier.
+//   2. Backtrack: while the best frontier node (by L, then creation index) has a higher L
+//      than the current leaf, expand it greedily down to the current depth (its non-best
+//      children join the frontier), stopping as soon as the branch's L falls below the
+//      current leaf's (the bound: nothing below can beat it). A branch that reaches the
+//      current depth with a higher L becomes the current leaf (a switch: past decisions
+//      are revised); the old leaf stays in the frontier.
+//   3. Budget: at most expansions_per_decision_max frontier expansions per decision;
+//      frontier nodes that would revise a decision older than backtrack_window decisions are
+//      dropped (those decisions are committed, as in multiple-hypothesis tracking's N-scan
+//      pruning); expansions_max and lm_iterations_max bound the whole search. Once either
+//      is spent, no more backtracking, and every later decision takes the null without a
+//      solve (no constraint is ever accepted unchecked); the result says so.
+// Growing map: when the base graph is an odometry tree (each vertex v > 0 has exactly one
+// base edge, to an earlier vertex), a node optimises only the vertices up to the highest one
+// its decisions name; later vertices follow the odometry at zero chi2 (so L is unchanged)
+// and are placed from the node's poses when needed. Early decisions are then cheap solves,
+// as in an online system. Otherwise every node optimises the whole graph.
+// Deterministic: no clock, no randomness; ties broken by L then creation index (the null
+// child is created first, so on an exact tie no constraint wins).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "base/error.h"
+#include "slam/pose_graph.h"
+#include "slam/pose_graph_optimizer.h"
+
+namespace adit::slam {
+
+struct AssociationAlternative {
+  std::vector<GraphEdge> edges;  // the constraints this alternative adds (vertex indices)
+  double match_log_prob = 0.0;   // log-probability of the match itself, <= 0
+};
+
+struct AssociationDecision {
+  std::vector<AssociationAlternative> alternatives;  // the null ("no constraint") is implicit
+};
+
+// Index of a decision's choice: an alternative's index, or kNullChoice.
+constexpr std::int64_t kNullChoice = -1;
+
+struct DataAssociationParams {
+  // Log-probability of "no constraint". -1/2 chi2(0.99, 3 dof) = -5.6725: a lone edge with
+  // match_log_prob 0 is accepted when it raises the optimal chi2 by less than 11.345, the
+  // same test as the DCS acceptance (slam/robust_optimizer.h).
+  double null_log_prob = -5.6725;
+  // Backtracking budget (step 3). Every rejected false match lowers the leaf by the null's
+  // penalty and so triggers backtracking over the recent decisions (the bound cannot know
+  // that the other branches pay the same penalty); these two keep that cost to a few solves
+  // per decision (docs/data-association.md).
+  std::int64_t backtrack_window = 4;            // decisions back that may still be revised
+  std::int64_t expansions_per_decision_max = 2; // frontier expansions per decision
+  std::int64_t expansions_max = 1000000;        // node expansions in the whole search
+  std::int64_t lm_iterations_max = 100000000;   // LM iterations in the whole search
+  OptimizerParams optimizer = WarmOptimizerParams();  // per child: a short warm re-solve
+
+  // A warm re-solve: few iterations, a small initial damping (the start is near the optimum).
+  static OptimizerParams WarmOptimizerParams();
+
+  template <class V>
+  void VisitFields(V& v) {
+    v.Field("null_log_prob", null_log_prob, "", "log-probability of no constraint (<= 0)");
+    v.Field("backtrack_window", backtrack_window, "", "decisions back that backtracking may revise");
+    v.Field("expansions_per_decision_max", expansions_per_decision_max, "", "frontier expansions per decision");
+    v.Field("expansions_max", expansions_max, "", "node expansions in the whole search");
+    v.Field("lm_iterations_max", lm_iterations_max, "", "LM iterations in the whole search");
+    v.Group("optimizer", optimizer, "warm re-solve of each child node");
+  }
+  bool IsValid(std::string* why) const;
+};
+
+struct DataAssociationStats {
+  std::int64_t decisions = 0;
+  std::int64_t nodes = 0;             // nodes created (evaluated)
+  std::int64_t expansions = 0;        // nodes whose children were evaluated
+  std::int64_t backtrack_expansions = 0;  // of which frontier nodes (step 2)
+  std::int64_t solves = 0;            // LM runs
+  std::int64_t lm_iterations = 0;
+  std::int64_t switches = 0;          // times the current leaf changed branch (step 2)
+  std::int64_t dropped = 0;           // frontier nodes dropped out of the window
+  bool budget_exhausted = false;
+};
+
+class DataAssociationTree {
+ public:
+  // `base`: every vertex (with initial poses) and the trusted edges (odometry, consecutive
+  // local maps). It is optimised once as the root. Errors: invalid params, a graph the
+  // optimiser rejects (fewer than two vertices, disconnected).
+  static Outcome<DataAssociationTree> Create(const PoseGraph& base, const DataAssociationParams& params);
+
+  // Steps 1-3 for one more decision. Errors: an edge naming a vertex outside the base graph,
+  // a self-loop, a positive match_log_prob or non-finite numbers (named by decision index).
+  Status AddDecision(const AssociationDecision& decision);
+
+  // The current leaf's choice per decision (kNullChoice or an alternative's index).
+  std::vector<std::int64_t> Choices() const;
+  // The base graph plus the current leaf's edges, at the leaf's (warm, capped) optimum.
+  PoseGraph Graph() const;
+  double LogLikelihood() const;
+  double Chi2() const;
+  const DataAssociationStats& stats() const { return stats_; }
+
+ private:
+  struct Node {
+    std::int64_t parent = -1;
+    std::int64_t depth = 0;               // decisions fixed
+    std::int64_t active = 0;              // vertices 0..active-1 are optimised
+    std::int64_t choice = kNullChoice;    // for decision depth - 1
+    double log_likelihood = 0.0;
+    double chi2 = 0.0;
+    double log_prob_sum = 0.0;            // matching and null terms so far
+    std::vector<GraphPose> poses;         // the optimum; freed when the node dies
+    bool alive = true;                    // in the frontier or the current leaf
+  };
+
+  DataAssociationTree(PoseGraph base, const DataAssociationParams& params);
+  bool BudgetLeft() const;
+  PoseGraph GraphOf(std::int64_t chain, std::int64_t active, const std::vector<GraphPose>& poses) const;
+  std::int64_t Required(std::int64_t decision) const;
+  void Extend(std::vector<GraphPose>* poses, std::int64_t active) const;
+  std::int64_t Evaluate(std::int64_t parent, std::int64_t choice);
+  std::int64_t ExpandGreedy(std::int64_t node);
+  void Backtrack();
+  void Retire(std::int64_t node);
+  std::int64_t BestFrontier();
+
+  PoseGraph base_;                      // at the root optimum
+  std::vector<std::int64_t> tree_parent_;  // per vertex: its earlier odometry neighbour; empty: no prefix
+  DataAssociationParams params_;
+  std::vector<AssociationDecision> decisions_;
+  std::vector<Node> nodes_;
+  std::vector<std::int64_t> frontier_;  // node indices, alive, not expanded
+  std::int64_t current_ = 0;
+  DataAssociationStats stats_;
+};
+
+}  // namespace adit::slam

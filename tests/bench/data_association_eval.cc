@@ -1,0 +1,401 @@
+// Evaluation (run by hand; figures in docs/data-association.md): which loop closures are
+// accepted, by Dynamic Covariance Scaling (slam/robust_optimizer.h) and by the lazy
+// data-association tree (slam/data_association_tree.h), on
+//   manhattan: Olson's M3500 (../shared/data/posegraph/vertigo/manhattan/) with N seeded
+//     false loops, the Vertigo protocol (x, y ~ N(0, 0.3 m), yaw ~ N(0, 10 deg), random or in
+//     locally grouped runs of 10; the same generator as tests/bench/robust_eval.cc);
+//   rrr: the RRR graphs (../shared/data/posegraph/rrr_outliers/) with real bag-of-words loop
+//     closures; B25b's are labelled true or false against the GPS ground truth (matched to
+//     the vertices through B25b_timestamps.txt); Bovisa and NewCollege have no usable
+//     vertex-to-truth mapping, so only the counts are printed.
+// For a g2o graph each loop edge is one decision with one alternative (the edge, matching
+// log-probability 0) plus the null, in the order of its later vertex (when it would arrive).
+// Usage: data_association_eval manhattan [SEED [COUNT...]] | rrr
+// Wall times are printed for information (steady clock; this is a tool, not the core).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "base/pose2.h"
+#include "sim/random.h"
+#include "slam/data_association_tree.h"
+#include "slam/pose_graph_io.h"
+#include "slam/robust_optimizer.h"
+
+namespace {
+
+using namespace adit;
+using namespace adit::slam;
+
+constexpr double kPi = 3.14159265358979323846;
+const std::string kData = std::string(ADIT_SOURCE_DIR) + "/../shared/data/posegraph/";
+
+double Seconds(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// ---- Manhattan, Vertigo protocol (as tests/bench/robust_eval.cc) ----
+
+std::vector<GraphPose> ReadTruth(const std::string& path) {
+  std::vector<GraphPose> truth;
+  std::ifstream in(path);
+  GraphPose p;
+  while (in >> p.x_m >> p.y_m >> p.yaw_rad) truth.push_back(p);
+  return truth;
+}
+
+// Appends `count` false loops; grouped: runs of 10 consecutive pairs (robust_eval.cc's Spoil).
+PoseGraph Spoil(PoseGraph graph, int count, bool grouped, std::uint64_t seed) {
+  sim::Rng rng(seed);
+  Matrix3 information = Matrix3::Identity();
+  for (const GraphEdge& e : graph.edges) {
+    if (IsLoopEdge(e)) {
+      information = e.information;
+      break;
+    }
+  }
+  const auto n = static_cast<std::uint64_t>(graph.vertices.size());
+  int added = 0;
+  while (added < count) {
+    const auto i = static_cast<std::int64_t>(rng.UniformIndex(n - 10));
+    const auto j = static_cast<std::int64_t>(rng.UniformIndex(n - 10));
+    if (std::llabs(i - j) < 20) continue;
+    const int run = grouped ? 10 : 1;
+    for (int k = 0; k < run && added < count; ++k, ++added) {
+      GraphEdge edge;
+      edge.from = i + k;
+      edge.to = j + k;
+      edge.T_a_b = GraphPose{rng.Gaussian(0.0, 0.3), rng.Gaussian(0.0, 0.3), rng.Gaussian(0.0, 10.0 * kPi / 180.0)};
+      edge.information = information;
+      graph.edges.push_back(edge);
+    }
+  }
+  return graph;
+}
+
+// ---- Errors ----
+
+// RMS position error after the least-squares 2-D rigid alignment of `estimate` onto `truth`
+// (pairs with has_truth[i] only): the absolute trajectory error.
+double AlignedRms(const std::vector<GraphPose>& estimate, const std::vector<GraphPose>& truth,
+                  const std::vector<bool>& has_truth) {
+  double n = 0, ex = 0, ey = 0, tx = 0, ty = 0;
+  for (std::size_t i = 0; i < estimate.size(); ++i) {
+    if (!has_truth[i]) continue;
+    n += 1;
+    ex += estimate[i].x_m;
+    ey += estimate[i].y_m;
+    tx += truth[i].x_m;
+    ty += truth[i].y_m;
+  }
+  if (n == 0) return NAN;
+  ex /= n, ey /= n, tx /= n, ty /= n;
+  double sxx = 0, sxy = 0;  // sum of cross terms for the rotation angle
+  for (std::size_t i = 0; i < estimate.size(); ++i) {
+    if (!has_truth[i]) continue;
+    const double ax = estimate[i].x_m - ex, ay = estimate[i].y_m - ey;
+    const double bx = truth[i].x_m - tx, by = truth[i].y_m - ty;
+    sxx += ax * bx + ay * by;
+    sxy += ax * by - ay * bx;
+  }
+  const double angle = std::atan2(sxy, sxx);
+  const double c = std::cos(angle), s = std::sin(angle);
+  double sum = 0;
+  for (std::size_t i = 0; i < estimate.size(); ++i) {
+    if (!has_truth[i]) continue;
+    const double ax = estimate[i].x_m - ex, ay = estimate[i].y_m - ey;
+    const double dx = c * ax - s * ay - (truth[i].x_m - tx);
+    const double dy = s * ax + c * ay - (truth[i].y_m - ty);
+    sum += dx * dx + dy * dy;
+  }
+  return std::sqrt(sum / n);
+}
+
+std::vector<GraphPose> Poses(const PoseGraph& graph) {
+  std::vector<GraphPose> poses;
+  for (const GraphVertex& v : graph.vertices) poses.push_back(v.T_world_vertex);
+  return poses;
+}
+
+// ---- The two methods ----
+
+struct Verdict {
+  std::vector<bool> accepted;  // per edge of the graph (odometry edges true)
+  std::vector<GraphPose> poses;
+  double seconds = 0.0;
+  std::string note;
+};
+
+Verdict RunDcs(const PoseGraph& graph, const OptimizerParams& optimizer) {
+  const auto start = std::chrono::steady_clock::now();
+  Verdict verdict;
+  auto robust = OptimizeRobust(graph, optimizer, RobustParams{});
+  verdict.seconds = Seconds(start);
+  if (!robust.ok()) {
+    verdict.note = "failed: " + robust.error().message;
+    return verdict;
+  }
+  verdict.accepted = robust.value().loop_accepted;
+  verdict.poses = Poses(robust.value().optimized.graph);
+  verdict.note = std::to_string(robust.value().reweightings) + " reweightings";
+  return verdict;
+}
+
+// Odometry edges form the base; each loop edge is a decision, ordered by its later vertex
+// (then its earlier one, then file order). A last full LM run on the accepted graph gives
+// the poses.
+Verdict RunLazy(const PoseGraph& graph, const DataAssociationParams& params) {
+  const auto start = std::chrono::steady_clock::now();
+  Verdict verdict;
+  PoseGraph base = graph;
+  base.edges.clear();
+  std::vector<std::size_t> loops;
+  for (std::size_t i = 0; i < graph.edges.size(); ++i) {
+    if (IsLoopEdge(graph.edges[i])) {
+      loops.push_back(i);
+    } else {
+      base.edges.push_back(graph.edges[i]);
+    }
+  }
+  const auto later = [&](std::size_t i) { return std::max(graph.edges[i].from, graph.edges[i].to); };
+  const auto earlier = [&](std::size_t i) { return std::min(graph.edges[i].from, graph.edges[i].to); };
+  std::stable_sort(loops.begin(), loops.end(), [&](std::size_t a, std::size_t b) {
+    if (later(a) != later(b)) return later(a) < later(b);
+    return earlier(a) < earlier(b);
+  });
+  auto tree = DataAssociationTree::Create(base, params);
+  if (!tree.ok()) {
+    verdict.note = "failed: " + tree.error().message;
+    return verdict;
+  }
+  for (const std::size_t i : loops) {
+    AssociationDecision decision;
+    decision.alternatives.push_back(AssociationAlternative{{graph.edges[i]}, 0.0});
+    if (Status status = tree.value().AddDecision(decision)) {
+      verdict.note = "failed: " + status->message;
+      return verdict;
+    }
+  }
+  const std::vector<std::int64_t> choices = tree.value().Choices();
+  verdict.accepted.assign(graph.edges.size(), true);
+  for (std::size_t k = 0; k < loops.size(); ++k) verdict.accepted[loops[k]] = choices[k] != kNullChoice;
+  auto polished = OptimizePoseGraph(tree.value().Graph(), OptimizerParams{});
+  verdict.poses = polished.ok() ? Poses(polished.value().graph) : Poses(tree.value().Graph());
+  verdict.seconds = Seconds(start);
+  const DataAssociationStats& s = tree.value().stats();
+  char note[256];
+  std::snprintf(note, sizeof note, "%lld solves, %lld LM its, %lld backtracks, %lld switches%s",
+                static_cast<long long>(s.solves), static_cast<long long>(s.lm_iterations),
+                static_cast<long long>(s.backtrack_expansions), static_cast<long long>(s.switches),
+                s.budget_exhausted ? ", budget exhausted" : "");
+  verdict.note = note;
+  return verdict;
+}
+
+// Precision and recall of accepted loops; is_true per edge (-1 unknown, 0 false, 1 true).
+void Row(const std::string& graph_name, const char* method, const PoseGraph& graph, const std::vector<int>& is_true,
+         const Verdict& verdict, double error_m) {
+  if (verdict.accepted.empty()) {
+    std::printf("| %s | %s | %s |\n", graph_name.c_str(), method, verdict.note.c_str());
+    return;
+  }
+  long long loops = 0, accepted = 0, true_loops = 0, true_accepted = 0, false_accepted = 0;
+  for (std::size_t i = 0; i < graph.edges.size(); ++i) {
+    if (!IsLoopEdge(graph.edges[i])) continue;
+    ++loops;
+    accepted += verdict.accepted[i] ? 1 : 0;
+    if (is_true[i] == 1) {
+      ++true_loops;
+      true_accepted += verdict.accepted[i] ? 1 : 0;
+    } else if (is_true[i] == 0 && verdict.accepted[i]) {
+      ++false_accepted;
+    }
+  }
+  const bool labelled = true_loops > 0;
+  char precision[32] = "-", recall[32] = "-", error[32] = "-";
+  if (labelled) {
+    std::snprintf(precision, sizeof precision, "%.2f %%",
+                  true_accepted + false_accepted > 0 ? 100.0 * true_accepted / (true_accepted + false_accepted) : 100.0);
+    std::snprintf(recall, sizeof recall, "%.2f %%", 100.0 * true_accepted / true_loops);
+  }
+  if (std::isfinite(error_m)) std::snprintf(error, sizeof error, "%.3f", error_m);
+  std::printf("| %s | %s | %lld | %lld | %s | %s | %s | %.1f | %s |\n", graph_name.c_str(), method, loops, accepted,
+              precision, recall, error, verdict.seconds, verdict.note.c_str());
+  std::fflush(stdout);
+}
+
+void Header() {
+  std::printf("| graph | method | loop edges | accepted | precision | recall | position error (m) | time (s) | notes |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+}
+
+int Manhattan(std::uint64_t seed, const std::vector<int>& counts) {
+  const std::string dir = kData + "vertigo/manhattan/";
+  auto graph = ReadPoseGraph(dir + "manhattanOlson3500.g2o");
+  if (!graph.ok()) {
+    std::fprintf(stderr, "%s\n", graph.error().message.c_str());
+    return 2;
+  }
+  const std::vector<GraphPose> truth = ReadTruth(dir + "manhattanOlson3500_nodes_groundTruth.dat");
+  const std::vector<bool> has_truth(truth.size(), true);
+  Header();
+  // DCS with warm, shorter LM runs: each reweighting starts from the previous optimum.
+  OptimizerParams dcs_optimizer;
+  dcs_optimizer.iterations_max = 30;
+  dcs_optimizer.chi2_relative_decrease_min = 1e-6;
+  for (const int count : counts) {
+    for (const bool grouped : {false, true}) {
+      if (count == 0 && grouped) continue;
+      const PoseGraph spoilt = Spoil(graph.value(), count, grouped, seed);
+      std::vector<int> is_true(spoilt.edges.size(), 0);
+      for (std::size_t i = 0; i < graph.value().edges.size(); ++i) is_true[i] = 1;
+      const std::string name =
+          "manhattan " + std::to_string(count) + (count == 0 ? "" : grouped ? " grouped" : " random");
+      const Verdict lazy = RunLazy(spoilt, DataAssociationParams{});
+      Row(name, "lazy tree", spoilt, is_true, lazy, lazy.poses.empty() ? NAN : AlignedRms(lazy.poses, truth, has_truth));
+      const Verdict dcs = RunDcs(spoilt, dcs_optimizer);
+      Row(name, "DCS", spoilt, is_true, dcs, dcs.poses.empty() ? NAN : AlignedRms(dcs.poses, truth, has_truth));
+    }
+  }
+  return 0;
+}
+
+// ---- RRR ----
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+// NewCollege has 9 self-loop edges (EDGE_SE2 1 1 ...), which the reader rejects with the
+// whole file; the evaluation drops those lines and says how many.
+std::string DropSelfLoops(const std::string& text, int* dropped) {
+  std::istringstream in(text);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    std::string tag;
+    long long a = -1, b = -2;
+    fields >> tag >> a >> b;
+    if (tag == "EDGE_SE2" && a == b) {
+      ++*dropped;
+      continue;
+    }
+    out += line + "\n";
+  }
+  return out;
+}
+
+// B25b: vertex v's time from B25b_timestamps.txt, the nearest GPS row of the extended CSV
+// within 0.5 s.
+bool B25bTruth(std::size_t vertices, std::vector<GraphPose>* truth, std::vector<bool>* has_truth) {
+  std::ifstream times(kData + "rrr_outliers/B25b/B25b_timestamps.txt");
+  std::vector<double> t_vertex;
+  double t;
+  while (times >> t) t_vertex.push_back(t);
+  std::ifstream csv(kData + "rrr_outliers/B25b/Bicocca_2009-02-25b-GT-extended.csv");
+  std::vector<double> t_truth;
+  std::vector<GraphPose> rows;
+  std::string line;
+  while (std::getline(csv, line)) {
+    GraphPose p;
+    double time;
+    if (std::sscanf(line.c_str(), "%lf, %lf, %lf, %lf", &time, &p.x_m, &p.y_m, &p.yaw_rad) == 4) {
+      t_truth.push_back(time);
+      rows.push_back(p);
+    }
+  }
+  if (t_vertex.size() != vertices || rows.empty()) return false;
+  truth->assign(vertices, GraphPose{});
+  has_truth->assign(vertices, false);
+  for (std::size_t v = 0; v < vertices; ++v) {
+    const auto it = std::lower_bound(t_truth.begin(), t_truth.end(), t_vertex[v]);
+    std::size_t best = static_cast<std::size_t>(std::min<std::ptrdiff_t>(it - t_truth.begin(), t_truth.size() - 1));
+    if (best > 0 && std::fabs(t_truth[best - 1] - t_vertex[v]) < std::fabs(t_truth[best] - t_vertex[v])) --best;
+    if (std::fabs(t_truth[best] - t_vertex[v]) <= 0.5) {
+      (*truth)[v] = rows[best];
+      (*has_truth)[v] = true;
+    }
+  }
+  return true;
+}
+
+// A loop edge is true when the GPS relative pose of its two vertices is within 2 m and
+// 20 deg of its measurement (GPS noise is metres; aliased places are tens of metres off).
+std::vector<int> LabelLoops(const PoseGraph& graph, const std::vector<GraphPose>& truth,
+                            const std::vector<bool>& has_truth) {
+  std::vector<int> is_true(graph.edges.size(), -1);
+  for (std::size_t i = 0; i < graph.edges.size(); ++i) {
+    const GraphEdge& e = graph.edges[i];
+    if (!IsLoopEdge(e) || !has_truth[e.from] || !has_truth[e.to]) continue;
+    const Pose2 a{truth[e.from].x_m, truth[e.from].y_m, truth[e.from].yaw_rad};
+    const Pose2 b{truth[e.to].x_m, truth[e.to].y_m, truth[e.to].yaw_rad};
+    const Pose2 relative = Between(a, b);
+    const double dx = relative.x_m - e.T_a_b.x_m, dy = relative.y_m - e.T_a_b.y_m;
+    const double dyaw = WrapAngle(relative.yaw_rad - e.T_a_b.yaw_rad);
+    is_true[i] = std::hypot(dx, dy) <= 2.0 && std::fabs(dyaw) <= 20.0 * kPi / 180.0 ? 1 : 0;
+  }
+  return is_true;
+}
+
+int Rrr() {
+  const std::vector<std::string> files = {
+      "B25b/B25b_0.000.g2o", "B25b/B25b_0.250.g2o", "B25b/B25b_0.500.g2o", "B25b/B25b_0.750.g2o",
+      "B25b/B25b_1.000.g2o", "Bovisa/Bovisa04_odometry_bow_tr.g2o", "NewCollege/NewCollege_odometry_bow_tr.g2o"};
+  Header();
+  for (const std::string& file : files) {
+    int dropped = 0;
+    const std::string text = DropSelfLoops(ReadText(kData + "rrr_outliers/" + file), &dropped);
+    auto graph = ParsePoseGraph(text, file);
+    if (!graph.ok()) {
+      std::printf("| %s | - | %s |\n", file.c_str(), graph.error().message.c_str());
+      continue;
+    }
+    std::vector<GraphPose> truth;
+    std::vector<bool> has_truth(graph.value().vertices.size(), false);
+    const bool b25b = file.rfind("B25b", 0) == 0 && B25bTruth(graph.value().vertices.size(), &truth, &has_truth);
+    const std::vector<int> is_true = b25b ? LabelLoops(graph.value(), truth, has_truth)
+                                          : std::vector<int>(graph.value().edges.size(), -1);
+    if (b25b) {
+      long long t = 0, f = 0, u = 0;
+      for (std::size_t i = 0; i < is_true.size(); ++i) {
+        if (!IsLoopEdge(graph.value().edges[i])) continue;
+        (is_true[i] == 1 ? t : is_true[i] == 0 ? f : u) += 1;
+      }
+      std::fprintf(stderr, "%s: %lld true, %lld false, %lld unlabelled loop edges\n", file.c_str(), t, f, u);
+    }
+    if (dropped > 0) std::fprintf(stderr, "%s: %d self-loop edges dropped\n", file.c_str(), dropped);
+    const std::string name = file.substr(file.find('/') + 1);
+    const Verdict lazy = RunLazy(graph.value(), DataAssociationParams{});
+    Row(name, "lazy tree", graph.value(), is_true, lazy,
+        b25b && !lazy.poses.empty() ? AlignedRms(lazy.poses, truth, has_truth) : NAN);
+    const Verdict dcs = RunDcs(graph.value(), OptimizerParams{});
+    Row(name, "DCS", graph.value(), is_true, dcs,
+        b25b && !dcs.poses.empty() ? AlignedRms(dcs.poses, truth, has_truth) : NAN);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string mode = argc > 1 ? argv[1] : "";
+  if (mode == "manhattan") {
+    const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
+    std::vector<int> counts;
+    for (int i = 3; i < argc; ++i) counts.push_back(std::atoi(argv[i]));
+    if (counts.empty()) counts = {0, 10, 100, 1000};
+    return Manhattan(seed, counts);
+  }
+  if (mode == "rrr") return Rrr();
+  std::fprintf(stderr, "usage: data_association_eval manhattan [SEED [COUNT...]] | rrr\n");
+  return 2;
+}

@@ -1,0 +1,267 @@
+// Tests of the lazy data-association tree (slam/data_association_tree.h) on small
+// hand-built pose graphs with exact odometry, where the right answer is known by
+// construction:
+//   - backtracking: decision 1's locally best alternative is an aliased (wrong) match with a
+//     better matching score; decision 2 is consistent only with the other alternative, so
+//     the search must revise decision 1. The same input with backtracking disabled (no
+//     expansions per decision, or a window of 1) keeps the wrong choice, so the test shows
+//     the revision comes from the search;
+//   - the null is chosen when every alternative is far from the map;
+//   - an exhausted budget: later decisions take the null without a solve, flagged;
+//   - determinism: the same decisions give the same choices and the same bits;
+//   - bad input is an error naming the decision, never a crash.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "slam/data_association_tree.h"
+
+namespace adit::slam {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+GraphPose Relative(const GraphPose& a, const GraphPose& b) {
+  const double c = std::cos(a.yaw_rad);
+  const double s = std::sin(a.yaw_rad);
+  const double dx = b.x_m - a.x_m;
+  const double dy = b.y_m - a.y_m;
+  return GraphPose{c * dx + s * dy, -s * dx + c * dy, std::remainder(b.yaw_rad - a.yaw_rad, 2.0 * kPi)};
+}
+
+Matrix3 Information(double sigma_m, double sigma_rad) {
+  Matrix3 information = Matrix3::Zero();
+  information(0, 0) = information(1, 1) = 1.0 / (sigma_m * sigma_m);
+  information(2, 2) = 1.0 / (sigma_rad * sigma_rad);
+  return information;
+}
+
+// A robot drives a 4 m x 4 m square in 1 m steps and goes on: pose 16 is back at pose 0,
+// pose 17 at pose 1, ... (count poses). Odometry is exact, so the base graph's chi2 is 0.
+PoseGraph MakeSquareLoop(int count, std::vector<GraphPose>* truth) {
+  PoseGraph graph;
+  truth->clear();
+  GraphPose pose;
+  for (int k = 0; k < count; ++k) {
+    truth->push_back(pose);
+    graph.vertices.push_back(GraphVertex{k, pose});
+    // One step forward; turn left at every corner (after steps 4, 8, 12, 16).
+    pose.x_m += std::cos(pose.yaw_rad);
+    pose.y_m += std::sin(pose.yaw_rad);
+    if ((k + 1) % 4 == 0) pose.yaw_rad = std::remainder(pose.yaw_rad + kPi / 2.0, 2.0 * kPi);
+  }
+  for (int k = 0; k + 1 < count; ++k) {
+    GraphEdge edge;
+    edge.from = k;
+    edge.to = k + 1;
+    edge.T_a_b = Relative((*truth)[k], (*truth)[k + 1]);
+    edge.information = Information(0.1, 0.05);
+    graph.edges.push_back(edge);
+  }
+  return graph;
+}
+
+// A loop edge old -> new measuring the truth shifted by shift_m along the old pose's x axis
+// (a corridor's perceptual aliasing).
+AssociationAlternative Loop(const std::vector<GraphPose>& truth, int old_pose, int new_pose, double shift_m,
+                            double match_log_prob) {
+  AssociationAlternative alternative;
+  GraphEdge edge;
+  edge.from = old_pose;
+  edge.to = new_pose;
+  edge.T_a_b = Relative(truth[old_pose], truth[new_pose]);
+  edge.T_a_b.x_m += shift_m;
+  edge.information = Information(0.1, 0.05);
+  alternative.edges.push_back(edge);
+  alternative.match_log_prob = match_log_prob;
+  return alternative;
+}
+
+// Decision 1: pose 16 against pose 0, two matches: a (aliased by 1 m, the better matching
+// score) and b (right, a worse score). Decision 2: pose 17 against pose 1, one right match.
+struct BacktrackCase {
+  PoseGraph base;
+  AssociationDecision first;
+  AssociationDecision second;
+};
+
+BacktrackCase MakeBacktrackCase() {
+  BacktrackCase c;
+  std::vector<GraphPose> truth;
+  c.base = MakeSquareLoop(18, &truth);
+  c.first.alternatives = {Loop(truth, 0, 16, 1.0, 0.0), Loop(truth, 0, 16, 0.0, -3.0)};
+  c.second.alternatives = {Loop(truth, 1, 17, 0.0, 0.0)};
+  return c;
+}
+
+DataAssociationTree MakeTree(const PoseGraph& base, const DataAssociationParams& params) {
+  Outcome<DataAssociationTree> tree = DataAssociationTree::Create(base, params);
+  REQUIRE(tree.ok());
+  return std::move(tree).value();
+}
+
+TEST_CASE("the first decision's locally best alternative is wrong and is revised by the second") {
+  const BacktrackCase c = MakeBacktrackCase();
+  DataAssociationTree tree = MakeTree(c.base, DataAssociationParams{});
+  REQUIRE_FALSE(tree.AddDecision(c.first));
+  // The construction: alone, the aliased match a is the locally best choice.
+  REQUIRE(tree.Choices() == std::vector<std::int64_t>{0});
+  REQUIRE_FALSE(tree.AddDecision(c.second));
+  // Decision 2 conflicts with a: the search switches to b and accepts decision 2's match.
+  CHECK(tree.Choices() == std::vector<std::int64_t>{1, 0});
+  CHECK(tree.stats().switches >= 1);
+  CHECK(tree.stats().backtrack_expansions >= 1);
+  CHECK(tree.Chi2() < 1e-6);  // b and decision 2 agree with exact odometry
+  CHECK(tree.LogLikelihood() == Approx(-3.0).margin(1e-6));
+  const PoseGraph graph = tree.Graph();
+  CHECK(graph.edges.size() == c.base.edges.size() + 2);
+}
+
+TEST_CASE("without backtracking the wrong first choice stays") {
+  const BacktrackCase c = MakeBacktrackCase();
+  SECTION("no frontier expansions") {
+    DataAssociationParams params;
+    params.expansions_per_decision_max = 0;
+    DataAssociationTree tree = MakeTree(c.base, params);
+    REQUIRE_FALSE(tree.AddDecision(c.first));
+    REQUIRE_FALSE(tree.AddDecision(c.second));
+    CHECK(tree.Choices()[0] == 0);
+    CHECK(tree.stats().switches == 0);
+  }
+  SECTION("a window that commits decision 1 before decision 2 arrives") {
+    DataAssociationParams params;
+    params.backtrack_window = 1;
+    DataAssociationTree tree = MakeTree(c.base, params);
+    REQUIRE_FALSE(tree.AddDecision(c.first));
+    REQUIRE_FALSE(tree.AddDecision(c.second));
+    CHECK(tree.Choices()[0] == 0);
+    CHECK(tree.stats().dropped >= 1);
+  }
+}
+
+TEST_CASE("the null is chosen when every alternative is far from the map") {
+  std::vector<GraphPose> truth;
+  const PoseGraph base = MakeSquareLoop(18, &truth);
+  DataAssociationTree tree = MakeTree(base, DataAssociationParams{});
+  AssociationDecision bad;
+  bad.alternatives = {Loop(truth, 0, 16, 3.0, 0.0), Loop(truth, 0, 16, -2.5, 0.0)};
+  REQUIRE_FALSE(tree.AddDecision(bad));
+  CHECK(tree.Choices() == std::vector<std::int64_t>{kNullChoice});
+  CHECK(tree.Chi2() == Approx(0.0).margin(1e-9));
+  CHECK(tree.LogLikelihood() == Approx(DataAssociationParams{}.null_log_prob));
+  CHECK(tree.Graph().edges.size() == base.edges.size());
+  // A good match at the next decision is still accepted.
+  AssociationDecision good;
+  good.alternatives = {Loop(truth, 1, 17, 0.0, 0.0)};
+  REQUIRE_FALSE(tree.AddDecision(good));
+  CHECK(tree.Choices() == std::vector<std::int64_t>{kNullChoice, 0});
+}
+
+TEST_CASE("an exhausted budget: later decisions take the null without a solve") {
+  const BacktrackCase c = MakeBacktrackCase();
+  DataAssociationParams params;
+  params.expansions_max = 1;  // decision 1's own expansion spends it
+  DataAssociationTree tree = MakeTree(c.base, params);
+  REQUIRE_FALSE(tree.AddDecision(c.first));
+  CHECK_FALSE(tree.stats().budget_exhausted);
+  const std::int64_t solves = tree.stats().solves;
+  REQUIRE_FALSE(tree.AddDecision(c.second));
+  CHECK(tree.stats().budget_exhausted);
+  CHECK(tree.stats().solves == solves);
+  CHECK(tree.stats().expansions == 1);
+  CHECK(tree.Choices() == std::vector<std::int64_t>{0, kNullChoice});
+
+  SECTION("an LM iteration budget behaves the same") {
+    DataAssociationParams by_iterations;
+    by_iterations.lm_iterations_max = 1;  // the root solve spends it
+    DataAssociationTree spent = MakeTree(c.base, by_iterations);
+    REQUIRE_FALSE(spent.AddDecision(c.first));
+    CHECK(spent.stats().budget_exhausted);
+    CHECK(spent.Choices() == std::vector<std::int64_t>{kNullChoice});
+  }
+}
+
+// Twelve decisions around a longer square walk: right matches, aliased ones, and decisions
+// with both, from a fixed formula.
+std::vector<AssociationDecision> MixedDecisions(const std::vector<GraphPose>& truth) {
+  std::vector<AssociationDecision> decisions;
+  for (int k = 0; k < 12; ++k) {
+    AssociationDecision decision;
+    const int new_pose = 16 + k;
+    const int old_pose = k;
+    if (k % 3 != 1) decision.alternatives.push_back(Loop(truth, old_pose, new_pose, 0.0, -0.5 * (k % 2)));
+    if (k % 2 == 1) decision.alternatives.push_back(Loop(truth, old_pose, new_pose, 1.0 + 0.1 * k, 0.0));
+    decisions.push_back(decision);
+  }
+  return decisions;
+}
+
+TEST_CASE("the same decisions give the same choices and the same bits") {
+  std::vector<GraphPose> truth;
+  const PoseGraph base = MakeSquareLoop(30, &truth);
+  const std::vector<AssociationDecision> decisions = MixedDecisions(truth);
+  const auto run = [&]() {
+    DataAssociationTree tree = MakeTree(base, DataAssociationParams{});
+    for (const AssociationDecision& decision : decisions) REQUIRE_FALSE(tree.AddDecision(decision));
+    return tree;
+  };
+  const DataAssociationTree a = run();
+  const DataAssociationTree b = run();
+  CHECK(a.Choices() == b.Choices());
+  const double la = a.LogLikelihood();
+  const double lb = b.LogLikelihood();
+  CHECK(std::memcmp(&la, &lb, sizeof la) == 0);
+  const PoseGraph ga = a.Graph();
+  const PoseGraph gb = b.Graph();
+  REQUIRE(ga.vertices.size() == gb.vertices.size());
+  for (std::size_t v = 0; v < ga.vertices.size(); ++v) {
+    CHECK(std::memcmp(&ga.vertices[v].T_world_vertex, &gb.vertices[v].T_world_vertex, sizeof(GraphPose)) == 0);
+  }
+  CHECK(a.stats().nodes == b.stats().nodes);
+  // And the right matches win: every decision with a right alternative takes it (index 0).
+  const std::vector<std::int64_t> choices = a.Choices();
+  for (int k = 0; k < 12; ++k) {
+    INFO("decision " << k);
+    CHECK(choices[k] == (k % 3 != 1 ? 0 : kNullChoice));
+  }
+}
+
+TEST_CASE("bad decisions are errors that name the decision") {
+  std::vector<GraphPose> truth;
+  const PoseGraph base = MakeSquareLoop(18, &truth);
+  DataAssociationTree tree = MakeTree(base, DataAssociationParams{});
+  AssociationDecision outside;
+  outside.alternatives = {Loop(truth, 0, 16, 0.0, 0.0)};
+  outside.alternatives[0].edges[0].to = 99;
+  Status status = tree.AddDecision(outside);
+  REQUIRE(status);
+  CHECK(status->message.find("decision 0 alternative 0 edge 0") != std::string::npos);
+  CHECK(status->message.find("outside") != std::string::npos);
+
+  AssociationDecision positive;
+  positive.alternatives = {Loop(truth, 0, 16, 0.0, 0.5)};
+  status = tree.AddDecision(positive);
+  REQUIRE(status);
+  CHECK(status->message.find("match_log_prob") != std::string::npos);
+
+  AssociationDecision self_loop;
+  self_loop.alternatives = {Loop(truth, 3, 3, 0.0, 0.0)};
+  status = tree.AddDecision(self_loop);
+  REQUIRE(status);
+  CHECK(status->message.find("self-loop") != std::string::npos);
+
+  AssociationDecision not_pd;
+  not_pd.alternatives = {Loop(truth, 0, 16, 0.0, 0.0)};
+  not_pd.alternatives[0].edges[0].information(2, 2) = -1.0;
+  REQUIRE(tree.AddDecision(not_pd));
+  CHECK(tree.stats().decisions == 0);  // rejected decisions do not enter the tree
+
+  DataAssociationParams params;
+  params.null_log_prob = 1.0;
+  CHECK_FALSE(DataAssociationTree::Create(base, params).ok());
+}
+
+}  // namespace
+}  // namespace adit::slam
