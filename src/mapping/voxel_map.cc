@@ -7,10 +7,6 @@
 namespace adit::mapping {
 namespace {
 
-bool Usable(const Eigen::Vector3d& p) {
-  return p.allFinite() && p.cwiseAbs().maxCoeff() <= kVoxelCoordMax_m;
-}
-
 // Floor division by a power of two for negative keys too.
 std::int32_t BlockIndex(std::int32_t k) { return k >> VoxelMap::kBlockBits; }
 int LocalIndex(std::int32_t k) { return k & (VoxelMap::kBlockEdge - 1); }
@@ -21,12 +17,36 @@ int Offset(const VoxelKey& key) {
 
 VoxelKey BlockOf(const VoxelKey& key) { return {BlockIndex(key.x), BlockIndex(key.y), BlockIndex(key.z)}; }
 
-void SortUnique(std::vector<VoxelKey>* keys) {
+// Block-major packing: 18 bits per block index (offset by 2^17), 3 bits per voxel in block.
+constexpr std::int64_t kBlockOffset = std::int64_t{1} << 17;
+
+std::uint64_t Pack(const VoxelKey& k) {
+  const std::uint64_t bx = static_cast<std::uint64_t>(BlockIndex(k.x) + kBlockOffset);
+  const std::uint64_t by = static_cast<std::uint64_t>(BlockIndex(k.y) + kBlockOffset);
+  const std::uint64_t bz = static_cast<std::uint64_t>(BlockIndex(k.z) + kBlockOffset);
+  return (((bx << 36) | (by << 18) | bz) << 9) | static_cast<std::uint64_t>(Offset(k));
+}
+
+VoxelKey UnpackBlock(std::uint64_t packed) {
+  const std::uint64_t b = packed >> 9;
+  const std::uint64_t mask = (std::uint64_t{1} << 18) - 1;
+  return {static_cast<std::int32_t>(static_cast<std::int64_t>(b >> 36) - kBlockOffset),
+          static_cast<std::int32_t>(static_cast<std::int64_t>((b >> 18) & mask) - kBlockOffset),
+          static_cast<std::int32_t>(static_cast<std::int64_t>(b & mask) - kBlockOffset)};
+}
+
+void SortUnique(std::vector<std::uint64_t>* keys) {
   std::sort(keys->begin(), keys->end());
   keys->erase(std::unique(keys->begin(), keys->end()), keys->end());
 }
 
 }  // namespace
+
+bool VoxelMap::Usable(const Eigen::Vector3d& p) const {
+  if (!p.allFinite()) return false;
+  const double a = p.cwiseAbs().maxCoeff();
+  return a <= kVoxelCoordMax_m && a / params_.voxel_m < static_cast<double>(kVoxelIndexMax);
+}
 
 VoxelKey VoxelMap::KeyOf(const Eigen::Vector3d& p_m) const {
   const double inv = 1.0 / params_.voxel_m;
@@ -49,8 +69,8 @@ VoxelState VoxelMap::State(const VoxelKey& key) const {
   return v > 0 ? VoxelState::kOccupied : VoxelState::kFree;
 }
 
-std::int8_t* VoxelMap::Voxel(const VoxelKey& key) {
-  const VoxelKey block = BlockOf(key);
+std::int8_t* VoxelMap::Voxel(std::uint64_t packed) {
+  const VoxelKey block = UnpackBlock(packed);
   if (cached_block_ == nullptr || block != cached_block_key_) {
     auto it = blocks_.find(block);
     if (it == blocks_.end()) {
@@ -61,7 +81,7 @@ std::int8_t* VoxelMap::Voxel(const VoxelKey& key) {
     cached_block_key_ = block;
     cached_block_ = &it->second;  // std::map nodes never move
   }
-  return &(*cached_block_)[Offset(key)];
+  return &(*cached_block_)[packed & 511u];
 }
 
 // Step 3: the voxels a beam passes through (the DDA), up to free_range_max_m, and its end.
@@ -69,7 +89,7 @@ void VoxelMap::Walk(const Eigen::Vector3d& origin_m, const Eigen::Vector3d& end_
   const VoxelKey end_key = KeyOf(end_m);
   const Eigen::Vector3d d = end_m - origin_m;
   const double length_m = d.norm();
-  if (hit) hits_.push_back(end_key);
+  if (hit) hits_.push_back(Pack(end_key));
   if (!(length_m > 0.0)) return;
   const double carve_m = std::min(length_m, params_.free_range_max_m);
   const Eigen::Vector3d dir = d / length_m;
@@ -97,7 +117,7 @@ void VoxelMap::Walk(const Eigen::Vector3d& origin_m, const Eigen::Vector3d& end_
   const std::int64_t steps_max = static_cast<std::int64_t>(3.0 * carve_m / params_.voxel_m) + 3;
   double t = 0.0;
   for (std::int64_t n = 0; n < steps_max && t < carve_m && key != end_key; ++n) {
-    misses_.push_back(key);
+    misses_.push_back(Pack(key));
     const int i = (t_max[0] < t_max[1]) ? (t_max[0] < t_max[2] ? 0 : 2) : (t_max[1] < t_max[2] ? 1 : 2);
     t = t_max[i];
     t_max[i] += t_delta[i];
@@ -120,14 +140,14 @@ std::int64_t VoxelMap::InsertScan(const Eigen::Vector3d& origin_m, const std::ve
   const int hit = static_cast<int>(params_.hit_step), miss = static_cast<int>(params_.miss_step);
   const int clamp = static_cast<int>(params_.clamp);
   std::size_t h = 0;
-  for (const VoxelKey& key : misses_) {
+  for (const std::uint64_t key : misses_) {
     while (h < hits_.size() && hits_[h] < key) ++h;
     if (h < hits_.size() && hits_[h] == key) continue;  // hits win within a scan
     std::int8_t* v = Voxel(key);
     const int old = (*v == kUnknown) ? 0 : *v;
     *v = static_cast<std::int8_t>(std::max(-clamp, old - miss));
   }
-  for (const VoxelKey& key : hits_) {
+  for (const std::uint64_t key : hits_) {
     std::int8_t* v = Voxel(key);
     const int old = (*v == kUnknown) ? 0 : *v;
     *v = static_cast<std::int8_t>(std::min(clamp, old + hit));

@@ -14,6 +14,8 @@
 //      sets are sorted and made unique, hits win over misses within the scan (a grazing
 //      neighbour beam must not erase the wall it just saw), then -miss_step / +hit_step are
 //      applied and clamped. Integers, sorted sets: the same scans give the same bytes.
+//      The sets are sorted as one 64-bit word per voxel, block-major (block x, y, z, then the
+//      voxel in the block), so applying them looks each block up once per scan.
 #pragma once
 
 #include <Eigen/Core>
@@ -53,9 +55,11 @@ struct VoxelCounts {
   VoxelKey min_key, max_key;           // that box (both zero when nothing was observed)
 };
 
-// Points farther than this from the map origin are not integrated (int32 keys at 5 mm voxels
-// reach 1e7 m; a mine map is < 1e5 m across).
+// Keys are packed into 21 bits per axis: a voxel index must lie in [-2^20, 2^20), i.e.
+// +-104 km from the map origin at 0.1 m voxels (+-5 km at 5 mm). Points beyond it (or beyond
+// 1e6 m) are not integrated.
 constexpr double kVoxelCoordMax_m = 1.0e6;
+constexpr std::int32_t kVoxelIndexMax = (1 << 20) - 2;
 
 class VoxelMap {
  public:
@@ -88,11 +92,13 @@ class VoxelMap {
 
  private:
   void Walk(const Eigen::Vector3d& origin_m, const Eigen::Vector3d& end_m, bool hit);
-  std::int8_t* Voxel(const VoxelKey& key);  // allocates the block (unknown) when missing
+  std::int8_t* Voxel(std::uint64_t packed);  // allocates the block (unknown) when missing
 
   VoxelMapParams params_;
   std::map<VoxelKey, Block> blocks_;  // keyed by block index
-  std::vector<VoxelKey> misses_, hits_;  // scratch of one scan
+  bool Usable(const Eigen::Vector3d& p_m) const;
+
+  std::vector<std::uint64_t> misses_, hits_;  // scratch of one scan: packed keys
   VoxelKey cached_block_key_;
   Block* cached_block_ = nullptr;
 };

@@ -94,7 +94,9 @@ TEST_CASE("voxels: the order of the beams in a scan does not change the map") {
 TEST_CASE("voxels: non-finite and far beams are skipped, not integrated") {
   VoxelMap map(VoxelMapParams{});
   const std::int64_t used = map.InsertScan(
-      {0, 0, 0}, {{Eigen::Vector3d(std::nan(""), 0, 0), true}, {Eigen::Vector3d(2e6, 0, 0), true}, {Eigen::Vector3d(1, 0, 0), true}});
+      {0, 0, 0}, {{Eigen::Vector3d(std::nan(""), 0, 0), true}, {Eigen::Vector3d(2e6, 0, 0), true},
+                  {Eigen::Vector3d(0, -1.1e5, 0), true},  // beyond 2^20 voxels of 0.1 m
+                  {Eigen::Vector3d(1, 0, 0), true}});
   CHECK(used == 1);
   CHECK(map.InsertScan({std::nan(""), 0, 0}, {{Eigen::Vector3d(1, 0, 0), true}}) == 0);
 }
