@@ -39,6 +39,36 @@ Camera Fit(const Bounds& b, const Eigen::Vector3f& forward, const Eigen::Vector3
 
 bool Finite(const Eigen::Vector3f& v) { return v.allFinite(); }
 
+// The "along" camera of camera.h: axis 0 (x) or 1 (y) is the length.
+Camera Along(const Bounds& b, int axis, const Points3f* points) {
+  const int side = 1 - axis;
+  const Eigen::Vector3f e = b.Extent(), c = b.Center();
+  Eigen::Vector3f eye = c, target = c;
+  eye[axis] = b.min[axis];
+  target[axis] = b.max[axis];
+  eye.z() = target.z() = b.min.z() + e.z() * (2.0f / 3.0f);
+  if (points != nullptr && !points->empty()) {
+    // Box of the points in each end slab: [lateral lo, hi], [z lo, hi].
+    float lo[2][2] = {{INFINITY, INFINITY}, {INFINITY, INFINITY}}, hi[2][2] = {{-INFINITY, -INFINITY}, {-INFINITY, -INFINITY}};
+    const float slab = 0.05f * e[axis];
+    for (const Eigen::Vector3f& p : *points) {
+      const int end = p[axis] <= b.min[axis] + slab ? 0 : p[axis] >= b.max[axis] - slab ? 1 : -1;
+      if (end < 0) continue;
+      lo[end][0] = std::min(lo[end][0], p[side]);
+      hi[end][0] = std::max(hi[end][0], p[side]);
+      lo[end][1] = std::min(lo[end][1], p.z());
+      hi[end][1] = std::max(hi[end][1], p.z());
+    }
+    if (lo[0][0] <= hi[0][0] && lo[1][0] <= hi[1][0]) {
+      eye[side] = 0.5f * (lo[0][0] + hi[0][0]);
+      eye.z() = lo[0][1] + (hi[0][1] - lo[0][1]) * (2.0f / 3.0f);
+      target[side] = 0.5f * (lo[1][0] + hi[1][0]);
+      target.z() = 0.5f * (lo[1][1] + hi[1][1]);
+    }
+  }
+  return Camera{eye, target, Eigen::Vector3f::UnitZ(), 60.0f};
+}
+
 }  // namespace
 
 const std::vector<std::string>& CameraNames() {
@@ -46,10 +76,10 @@ const std::vector<std::string>& CameraNames() {
   return names;
 }
 
-Outcome<Camera> NamedCamera(const std::string& name, const Bounds& bounds, float aspect) {
+Outcome<Camera> NamedCamera(const std::string& name, const Bounds& bounds, float aspect, const Points3f* points) {
   if (!(aspect > 0.0f) || !std::isfinite(aspect)) return Error{"camera: aspect ratio is not positive"};
   const Bounds b = Padded(bounds);
-  const Eigen::Vector3f e = b.Extent(), c = b.Center();
+  const Eigen::Vector3f e = b.Extent();
   const bool long_x = e.x() >= e.y();
   if (name == "iso") {
     const float down = Radians(35.0f);
@@ -61,15 +91,7 @@ Outcome<Camera> NamedCamera(const std::string& name, const Bounds& bounds, float
     const Eigen::Vector3f d = long_x ? Eigen::Vector3f::UnitY() : Eigen::Vector3f(-1, 0, 0);
     return Fit(b, d, Eigen::Vector3f::UnitZ(), 40.0f, aspect);
   }
-  if (name == "along") {
-    const float z = b.min.z() + e.z() * (2.0f / 3.0f);
-    if (long_x) {
-      return Camera{Eigen::Vector3f(b.min.x() - 0.02f * e.x(), c.y(), z), Eigen::Vector3f(b.max.x(), c.y(), z),
-                    Eigen::Vector3f::UnitZ(), 60.0f};
-    }
-    return Camera{Eigen::Vector3f(c.x(), b.min.y() - 0.02f * e.y(), z), Eigen::Vector3f(c.x(), b.max.y(), z),
-                  Eigen::Vector3f::UnitZ(), 60.0f};
-  }
+  if (name == "along") return Along(b, long_x ? 0 : 1, points);
   std::string known;
   for (const std::string& n : CameraNames()) known += (known.empty() ? "" : ", ") + n;
   return Error{"camera: unknown camera name '" + name + "' (known: " + known + ", or an explicit eye/target/up/fov)"};

@@ -4,8 +4,11 @@
 //   iso    from above the (-x, -y) corner, 35 deg down: the overall shape
 //   top    straight down, +y up in the picture: a plan
 //   side   level, across the longer horizontal axis: the elevation profile
-//   along  from just outside one end of the longer horizontal axis, looking down it at
-//          two-thirds height: a view down the drift
+//   along  from one end of the longer horizontal axis, looking down it: a view down the
+//          drift. With the model's points, the eye is at two-thirds of the height and the
+//          middle of the width of the points in the first 5 % of the length, and the target
+//          the middle of those in the last 5 %, so a drift on a grade is followed; without
+//          them, the box's two-thirds height.
 // The matrices are OpenGL's (column-major, right-handed, camera looking down -z).
 #pragma once
 
@@ -30,7 +33,9 @@ const std::vector<std::string>& CameraNames();
 
 // The named camera for a model with `bounds` drawn at width/height `aspect`; an error naming
 // the known cameras when `name` is not one of them.
-Outcome<Camera> NamedCamera(const std::string& name, const Bounds& bounds, float aspect);
+// `points` (may be null) refine "along".
+Outcome<Camera> NamedCamera(const std::string& name, const Bounds& bounds, float aspect,
+                            const Points3f* points = nullptr);
 
 // An error when the camera is unusable: non-finite, eye on the target, up along the view
 // direction, field of view outside (1, 170) deg.

@@ -48,10 +48,10 @@ void PushPosition(const Eigen::Vector3f& p, const Eigen::Vector3f& shift, std::v
   xyz->push_back(p.z() - shift.z());
 }
 
-Outcome<Camera> ChooseCamera(const ViewParams& params, const Bounds& bounds) {
+Outcome<Camera> ChooseCamera(const ViewParams& params, const Bounds& bounds, const Points3f* points) {
   if (params.width_px < 1 || params.height_px < 1) return Error{"view: picture size must be positive"};
   const float aspect = static_cast<float>(params.width_px) / static_cast<float>(params.height_px);
-  Outcome<Camera> camera = params.camera ? Outcome<Camera>(*params.camera) : NamedCamera(params.camera_name, bounds, aspect);
+  Outcome<Camera> camera = params.camera ? Outcome<Camera>(*params.camera) : NamedCamera(params.camera_name, bounds, aspect, points);
   if (!camera.ok()) return camera;
   if (Status s = CheckCamera(camera.value())) return *s;
   return camera;
@@ -94,7 +94,7 @@ std::vector<std::uint8_t> CloudColours(const Points3f& points, const Bounds& bou
 Outcome<View> RenderCloudView(const Points3f& points, const ViewParams& params) {
   Outcome<Bounds> bounds = CloudBounds(points, "view");
   if (!bounds.ok()) return bounds.error();
-  Outcome<Camera> camera = ChooseCamera(params, bounds.value());
+  Outcome<Camera> camera = ChooseCamera(params, bounds.value(), &points);
   if (!camera.ok()) return camera.error();
   const Eigen::Vector3f shift = bounds.value().Center();
   std::vector<float> xyz;
@@ -107,7 +107,7 @@ Outcome<View> RenderCloudView(const Points3f& points, const ViewParams& params) 
 Outcome<View> RenderMeshView(const TriangleMesh& mesh, const ViewParams& params) {
   Outcome<Bounds> bounds = MeshBounds(mesh, "view");
   if (!bounds.ok()) return bounds.error();
-  Outcome<Camera> camera = ChooseCamera(params, bounds.value());
+  Outcome<Camera> camera = ChooseCamera(params, bounds.value(), &mesh.vertices);
   if (!camera.ok()) return camera.error();
   const Eigen::Vector3f shift = bounds.value().Center();
   const DepthShade shade = ShadeFor(camera.value(), bounds.value());

@@ -132,3 +132,26 @@ TEST_CASE("unusable explicit cameras and sizes are errors") {
 
 }  // namespace
 }  // namespace adit::render
+
+namespace adit::render {
+namespace {
+
+TEST_CASE("the along camera follows a drift on a grade") {
+  // A 100 m drift, 3 m high, climbing 10 m: the box is 13 m high.
+  Points3f points;
+  for (int i = 0; i <= 1000; ++i) {
+    const float x = 0.1f * i;
+    for (float z : {0.0f, 3.0f}) points.emplace_back(x, 0.0f, z + 0.1f * x);
+  }
+  const Bounds bounds = CloudBounds(points, "test").value();
+  const Camera box_only = NamedCamera("along", bounds, 1.5f).value();
+  const Camera follows = NamedCamera("along", bounds, 1.5f, &points).value();
+  CHECK(box_only.eye.z() == Approx(13.0f * 2.0f / 3.0f));  // above the drift's mouth (0 .. 3 m)
+  CHECK(follows.eye.z() == Approx(2.0f).margin(0.35f));     // two-thirds of the mouth's 0 .. ~3.5 m
+  CHECK(follows.target.z() == Approx(11.25f).margin(0.3f));  // the far end's middle
+  CHECK(follows.eye.x() == Approx(0.0f));
+  CHECK(follows.target.x() == Approx(100.0f));
+}
+
+}  // namespace
+}  // namespace adit::render
