@@ -76,6 +76,24 @@ struct CertifyArgs {
 };
 int RunCertify(const CertifyArgs& args);
 
+#ifdef ADIT_HAVE_RENDER
+struct RenderArgs {
+  std::string input;                   // a PLY (cloud or mesh) or a P5 PGM map
+  std::string out;                     // the PNG to write
+  std::string camera = "iso";          // iso, top, side, along (3-D only)
+  int width_px = 1280;
+  int height_px = 720;
+  std::string eye, target;             // explicit camera "X,Y,Z" (both, or neither)
+  std::string up = "0,0,1";
+  double fov_deg = 40.0;
+  float point_size_px = 1.0f;
+  int scale = 1;                       // PGM: pixels per cell
+  bool quiet = false;
+};
+// Exit 0 on success, 1 when the input is bad (unknown camera, empty cloud, ...), 2 on I/O.
+int RunRender(const RenderArgs& args);
+#endif
+
 // `adit run ... --seed N --out DIR  # commit <hash>`: the line that reproduces a run.
 std::string ReproduceLine(const std::string& scenario_path, std::uint64_t seed, const std::string& out_dir);
 

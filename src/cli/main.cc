@@ -82,6 +82,23 @@ int main(int argc, char** argv) {
   certify->add_flag("--quiet", certify_args.quiet, "no progress on stderr");
 #endif
 
+#ifdef ADIT_HAVE_RENDER
+  RenderArgs render_args;
+  CLI::App* render = app.add_subcommand("render", "draw a PLY cloud or mesh (OSMesa 3-D view, depth-shaded) or a PGM map (CPU raster) to a PNG");
+  render->add_option("INPUT", render_args.input, "a .ply (cloud or mesh) or a P5 .pgm map")->required()->check(CLI::ExistingFile);
+  render->add_option("--out", render_args.out, "the PNG to write")->required();
+  render->add_option("--camera", render_args.camera, "3-D camera from the model's box: iso, top, side, along")->capture_default_str();
+  render->add_option("--width", render_args.width_px, "picture width in pixels")->capture_default_str()->check(CLI::Range(16, 8192));
+  render->add_option("--height", render_args.height_px, "picture height in pixels")->capture_default_str()->check(CLI::Range(16, 8192));
+  render->add_option("--eye", render_args.eye, "explicit camera position X,Y,Z (with --target; overrides --camera)");
+  render->add_option("--target", render_args.target, "explicit camera target X,Y,Z (with --eye)");
+  render->add_option("--up", render_args.up, "explicit camera up vector X,Y,Z")->capture_default_str();
+  render->add_option("--fov", render_args.fov_deg, "explicit camera vertical field of view, degrees")->capture_default_str();
+  render->add_option("--point-size", render_args.point_size_px, "point size in pixels (clouds)")->capture_default_str();
+  render->add_option("--scale", render_args.scale, "PGM maps: pixels per cell")->capture_default_str()->check(CLI::Range(1, 64));
+  render->add_flag("--quiet", render_args.quiet, "no progress on stderr");
+#endif
+
   CLI11_PARSE(app, argc, argv);
 
   if (*import) return RunImport(import_args);
@@ -95,6 +112,9 @@ int main(int argc, char** argv) {
   if (*certify) return RunCertify(certify_args);
 #endif
   if (*map) return RunMap(map_args);
+#ifdef ADIT_HAVE_RENDER
+  if (*render) return RunRender(render_args);
+#endif
   if (*relations) return RunEvalRelations(eval_args);
   return 2;
 }
