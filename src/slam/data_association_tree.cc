@@ -54,6 +54,7 @@ bool DataAssociationParams::IsValid(std::string* why) const {
   if (expansions_per_decision_max < 0) return fail("expansions_per_decision_max must be >= 0");
   if (expansions_max < 0) return fail("expansions_max must be >= 0");
   if (lm_iterations_max < 0) return fail("lm_iterations_max must be >= 0");
+  if (!(lazy_solve_chi2 >= 0.0) || !std::isfinite(lazy_solve_chi2)) return fail("lazy_solve_chi2 must be finite and >= 0");
   std::string optimizer_why;
   if (!optimizer.IsValid(&optimizer_why)) {
     if (why != nullptr) *why = "optimizer: " + optimizer_why;
@@ -154,41 +155,95 @@ PoseGraph DataAssociationTree::GraphOf(std::int64_t chain, std::int64_t active,
   return graph;
 }
 
-// One child of `parent`: the null needs no solve; an alternative is a warm LM re-solve from
-// the parent's optimum with its edges added.
-std::int64_t DataAssociationTree::Evaluate(std::int64_t parent, std::int64_t choice) {
-  Node child;
-  child.parent = parent;
-  child.depth = nodes_[parent].depth + 1;
-  child.choice = choice;
-  child.active = std::max(nodes_[parent].active, Required(child.depth - 1));
+// Warm LM from `poses` on the graph of the path to `chain` plus `extra` (may be null);
+// returns the chi2 at the result (infinity when CHOLMOD cannot factorise the system even
+// damped: an impossible child, not a crash) and leaves the poses in `poses`.
+double DataAssociationTree::Solve(std::int64_t chain, const AssociationAlternative* extra,
+                                  std::vector<GraphPose>* poses) {
+  PoseGraph graph = GraphOf(chain, static_cast<std::int64_t>(poses->size()), *poses);
+  if (extra != nullptr) graph.edges.insert(graph.edges.end(), extra->edges.begin(), extra->edges.end());
+  Outcome<OptimizeResult> solved = OptimizePoseGraph(graph, params_.optimizer);
+  ++stats_.solves;
+  if (!solved.ok()) return std::numeric_limits<double>::infinity();
+  stats_.lm_iterations += solved.value().iterations;
+  for (std::size_t v = 0; v < poses->size(); ++v) (*poses)[v] = solved.value().graph.vertices[v].T_world_vertex;
+  return solved.value().chi2_final;
+}
+
+// The children of `parent` (null first, then the alternatives in order), evaluated lazily.
+// An alternative's chi2 at the parent's poses, chi2_e, bounds its optimum from above
+// (the optimum is no worse than the start), so its L lies in
+// [L_parent - chi2_e / 2 + log_prob, L_parent + log_prob]. When one child's lower bound
+// beats every other child's upper bound the choice is certain without a solve: that child
+// keeps the parent's poses and its exact chi2 there (a lower bound on its L), as long as
+// the chi2 left unsolved on the path stays within lazy_solve_chi2; the other alternatives
+// carry their upper bound and are solved only if the search comes back to them. Otherwise
+// every alternative is solved (warm LM from the parent's optimum).
+std::vector<std::int64_t> DataAssociationTree::EvaluateChildren(std::int64_t parent) {
+  const std::int64_t decision = nodes_[parent].depth;
+  const std::vector<AssociationAlternative>& alternatives = decisions_[decision].alternatives;
+  const std::int64_t active = std::max(nodes_[parent].active, Required(decision));
   std::vector<GraphPose> start = nodes_[parent].poses;
-  Extend(&start, child.active);  // zero chi2 on the new odometry edges: the parent's chi2 holds
-  if (choice == kNullChoice) {
-    child.chi2 = nodes_[parent].chi2;
-    child.poses = std::move(start);
-    child.log_prob_sum = nodes_[parent].log_prob_sum + params_.null_log_prob;
-  } else {
-    const AssociationAlternative& alternative = decisions_[child.depth - 1].alternatives[choice];
-    PoseGraph graph = GraphOf(parent, child.active, start);
-    graph.edges.insert(graph.edges.end(), alternative.edges.begin(), alternative.edges.end());
-    Outcome<OptimizeResult> solved = OptimizePoseGraph(graph, params_.optimizer);
-    ++stats_.solves;
-    child.log_prob_sum = nodes_[parent].log_prob_sum + alternative.match_log_prob;
-    if (solved.ok()) {
-      stats_.lm_iterations += solved.value().iterations;
-      child.chi2 = solved.value().chi2_final;
-      for (const GraphVertex& vertex : solved.value().graph.vertices) child.poses.push_back(vertex.T_world_vertex);
-    } else {
-      // A system CHOLMOD cannot factorise even damped: this child is impossible, not a crash.
-      child.chi2 = std::numeric_limits<double>::infinity();
-      child.poses = std::move(start);
-    }
+  Extend(&start, active);  // zero chi2 on the new odometry edges: the parent's chi2 holds
+  PoseGraph at_start;      // only the vertices, for EdgeChi2
+  for (std::int64_t v = 0; v < active; ++v) at_start.vertices.push_back(GraphVertex{v, start[v]});
+  const double parent_l = nodes_[parent].log_likelihood;
+
+  std::vector<double> chi2_e(alternatives.size(), 0.0);
+  std::vector<double> lower, upper;  // per child: null, then alternatives
+  lower.push_back(parent_l + params_.null_log_prob);
+  upper.push_back(lower.back());
+  for (std::size_t a = 0; a < alternatives.size(); ++a) {
+    for (const GraphEdge& edge : alternatives[a].edges) chi2_e[a] += EdgeChi2(at_start, edge);
+    lower.push_back(parent_l - 0.5 * chi2_e[a] + alternatives[a].match_log_prob);
+    upper.push_back(parent_l + alternatives[a].match_log_prob);
   }
-  child.log_likelihood = -0.5 * child.chi2 + child.log_prob_sum;
-  nodes_.push_back(std::move(child));
-  ++stats_.nodes;
-  return static_cast<std::int64_t>(nodes_.size()) - 1;
+  std::int64_t certain = -1;
+  for (std::size_t c = 0; c < lower.size() && certain < 0; ++c) {
+    bool beats_all = true;
+    for (std::size_t o = 0; o < upper.size(); ++o) beats_all = beats_all && (o == c || lower[c] > upper[o]);
+    if (beats_all) certain = static_cast<std::int64_t>(c);
+  }
+  if (certain > 0 && nodes_[parent].unsolved_chi2 + chi2_e[certain - 1] > params_.lazy_solve_chi2) certain = -1;
+
+  std::vector<std::int64_t> children;
+  for (std::int64_t c = 0; c < static_cast<std::int64_t>(lower.size()); ++c) {
+    Node child;
+    child.parent = parent;
+    child.depth = decision + 1;
+    child.choice = c == 0 ? kNullChoice : c - 1;
+    child.active = active;
+    child.poses = start;
+    child.log_prob_sum = nodes_[parent].log_prob_sum + (c == 0 ? params_.null_log_prob : alternatives[c - 1].match_log_prob);
+    if (c == 0) {
+      child.chi2 = nodes_[parent].chi2;
+      child.unsolved_chi2 = nodes_[parent].unsolved_chi2;
+    } else if (certain == c) {
+      child.chi2 = nodes_[parent].chi2 + chi2_e[c - 1];
+      child.unsolved_chi2 = nodes_[parent].unsolved_chi2 + chi2_e[c - 1];
+      ++stats_.solves_skipped;
+    } else if (certain >= 0) {
+      child.chi2 = nodes_[parent].chi2;  // the upper bound; solved if it is ever expanded
+      child.needs_solve = true;
+      ++stats_.solves_skipped;
+    } else {
+      child.chi2 = Solve(parent, &alternatives[c - 1], &child.poses);
+    }
+    child.log_likelihood = -0.5 * child.chi2 + child.log_prob_sum;
+    nodes_.push_back(std::move(child));
+    ++stats_.nodes;
+    children.push_back(static_cast<std::int64_t>(nodes_.size()) - 1);
+  }
+  return children;
+}
+
+// A child left with its upper bound: solve it now, from its parent's poses.
+void DataAssociationTree::SolveDeferred(std::int64_t node) {
+  Node& n = nodes_[node];
+  n.chi2 = Solve(node, nullptr, &n.poses);
+  n.unsolved_chi2 = 0.0;
+  n.needs_solve = false;
+  n.log_likelihood = -0.5 * n.chi2 + n.log_prob_sum;
 }
 
 void DataAssociationTree::Retire(std::int64_t node) {
@@ -208,12 +263,16 @@ std::int64_t DataAssociationTree::ExpandGreedy(std::int64_t node) {
       frontier_.push_back(node);
       return -1;
     }
+    if (nodes_[node].needs_solve) {
+      SolveDeferred(node);
+      if (!is_current && nodes_[node].log_likelihood <= nodes_[current_].log_likelihood) {
+        frontier_.push_back(node);
+        return -1;
+      }
+    }
     ++stats_.expansions;
-    const std::int64_t decision = nodes_[node].depth;
-    std::int64_t best = Evaluate(node, kNullChoice);  // created first: wins exact ties
-    const auto alternatives = static_cast<std::int64_t>(decisions_[decision].alternatives.size());
-    std::vector<std::int64_t> children = {best};
-    for (std::int64_t a = 0; a < alternatives; ++a) children.push_back(Evaluate(node, a));
+    const std::vector<std::int64_t> children = EvaluateChildren(node);
+    std::int64_t best = children.front();  // the null, created first: wins exact ties
     for (const std::int64_t child : children) {
       if (nodes_[child].log_likelihood > nodes_[best].log_likelihood) best = child;  // ties: lower index
     }
@@ -222,6 +281,13 @@ std::int64_t DataAssociationTree::ExpandGreedy(std::int64_t node) {
     }
     Retire(node);
     node = best;
+    if (!is_current && nodes_[node].log_likelihood <= nodes_[current_].log_likelihood) {
+      frontier_.push_back(node);
+      return -1;
+    }
+  }
+  if (nodes_[node].needs_solve) {  // a leaf carrying its upper bound: never switch to a bound
+    SolveDeferred(node);
     if (!is_current && nodes_[node].log_likelihood <= nodes_[current_].log_likelihood) {
       frontier_.push_back(node);
       return -1;
@@ -293,9 +359,16 @@ Status DataAssociationTree::AddDecision(const AssociationDecision& decision) {
   ++stats_.decisions;
   if (!BudgetLeft()) {  // step 3: spent -- no constraint, no solve
     stats_.budget_exhausted = true;
-    const std::int64_t null_child = Evaluate(current_, kNullChoice);
+    Node null_child = nodes_[current_];
+    null_child.parent = current_;
+    null_child.depth += 1;
+    null_child.choice = kNullChoice;
+    null_child.log_prob_sum += params_.null_log_prob;
+    null_child.log_likelihood += params_.null_log_prob;
+    nodes_.push_back(std::move(null_child));
+    ++stats_.nodes;
     Retire(current_);
-    current_ = null_child;
+    current_ = static_cast<std::int64_t>(nodes_.size()) - 1;
     return std::nullopt;
   }
   current_ = ExpandGreedy(current_);  // step 1

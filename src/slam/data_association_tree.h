@@ -22,7 +22,9 @@
 //
 // Search, per decision (AddDecision):
 //   1. Expand the current leaf: evaluate every child (warm-started LM from the leaf's poses;
-//      the null child needs no solve) and follow the best; the others join the frontier.
+//      the null child needs no solve; an alternative whose bounds already decide the choice
+//      is not solved either, EvaluateChildren) and follow the best; the others join the
+//      frontier.
 //   2. Backtrack: while the best frontier node (by L, then creation index) has a higher L
 //      than the current leaf, expand it greedily down to the current depth (its non-best
 //      children join the frontier), stopping as soon as the branch's L falls below the
@@ -79,6 +81,9 @@ struct DataAssociationParams {
   std::int64_t expansions_per_decision_max = 2; // frontier expansions per decision
   std::int64_t expansions_max = 1000000;        // node expansions in the whole search
   std::int64_t lm_iterations_max = 100000000;   // LM iterations in the whole search
+  // Step 1's shortcut: chi2 of accepted edges a path may carry unoptimised (its L is then
+  // under-estimated by at most half this); 0 solves every alternative.
+  double lazy_solve_chi2 = 6.0;
   OptimizerParams optimizer = WarmOptimizerParams();  // per child: a short warm re-solve
 
   // A warm re-solve: few iterations, a small initial damping (the start is near the optimum).
@@ -91,6 +96,7 @@ struct DataAssociationParams {
     v.Field("expansions_per_decision_max", expansions_per_decision_max, "", "frontier expansions per decision");
     v.Field("expansions_max", expansions_max, "", "node expansions in the whole search");
     v.Field("lm_iterations_max", lm_iterations_max, "", "LM iterations in the whole search");
+    v.Field("lazy_solve_chi2", lazy_solve_chi2, "", "chi2 a path may accept without re-solving");
     v.Group("optimizer", optimizer, "warm re-solve of each child node");
   }
   bool IsValid(std::string* why) const;
@@ -102,6 +108,7 @@ struct DataAssociationStats {
   std::int64_t expansions = 0;        // nodes whose children were evaluated
   std::int64_t backtrack_expansions = 0;  // of which frontier nodes (step 2)
   std::int64_t solves = 0;            // LM runs
+  std::int64_t solves_skipped = 0;    // children decided by their bounds alone (step 1)
   std::int64_t lm_iterations = 0;
   std::int64_t switches = 0;          // times the current leaf changed branch (step 2)
   std::int64_t dropped = 0;           // frontier nodes dropped out of the window
@@ -136,6 +143,8 @@ class DataAssociationTree {
     double log_likelihood = 0.0;
     double chi2 = 0.0;
     double log_prob_sum = 0.0;            // matching and null terms so far
+    double unsolved_chi2 = 0.0;           // chi2 of edges accepted since the last solve
+    bool needs_solve = false;             // L is an upper bound (step 1's certain choice)
     std::vector<GraphPose> poses;         // the optimum; freed when the node dies
     bool alive = true;                    // in the frontier or the current leaf
   };
@@ -145,7 +154,9 @@ class DataAssociationTree {
   PoseGraph GraphOf(std::int64_t chain, std::int64_t active, const std::vector<GraphPose>& poses) const;
   std::int64_t Required(std::int64_t decision) const;
   void Extend(std::vector<GraphPose>* poses, std::int64_t active) const;
-  std::int64_t Evaluate(std::int64_t parent, std::int64_t choice);
+  double Solve(std::int64_t chain, const AssociationAlternative* extra, std::vector<GraphPose>* poses);
+  std::vector<std::int64_t> EvaluateChildren(std::int64_t parent);
+  void SolveDeferred(std::int64_t node);
   std::int64_t ExpandGreedy(std::int64_t node);
   void Backtrack();
   void Retire(std::int64_t node);

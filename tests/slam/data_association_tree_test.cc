@@ -103,8 +103,15 @@ DataAssociationTree MakeTree(const PoseGraph& base, const DataAssociationParams&
 }
 
 TEST_CASE("the first decision's locally best alternative is wrong and is revised by the second") {
-  const BacktrackCase c = MakeBacktrackCase();
-  DataAssociationTree tree = MakeTree(c.base, DataAssociationParams{});
+  BacktrackCase c = MakeBacktrackCase();
+  DataAssociationParams params;
+  // The same search with every alternative solved, and on a base that is not an odometry
+  // tree (a second 0 -> 1 edge: the whole graph is optimised at every node).
+  const int variant = GENERATE(0, 1, 2);
+  INFO("variant " << variant);
+  if (variant == 1) params.lazy_solve_chi2 = 0.0;
+  if (variant == 2) c.base.edges.push_back(c.base.edges.front());
+  DataAssociationTree tree = MakeTree(c.base, params);
   REQUIRE_FALSE(tree.AddDecision(c.first));
   // The construction: alone, the aliased match a is the locally best choice.
   REQUIRE(tree.Choices() == std::vector<std::int64_t>{0});
@@ -117,6 +124,7 @@ TEST_CASE("the first decision's locally best alternative is wrong and is revised
   CHECK(tree.LogLikelihood() == Approx(-3.0).margin(1e-6));
   const PoseGraph graph = tree.Graph();
   CHECK(graph.edges.size() == c.base.edges.size() + 2);
+  CHECK(graph.vertices.size() == c.base.vertices.size());
 }
 
 TEST_CASE("without backtracking the wrong first choice stays") {
