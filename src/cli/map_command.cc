@@ -6,11 +6,17 @@
 //   DIR/map.pgm, map.yaml, map.png   the occupancy grid (ROS map_server form) and a picture
 //   DIR/summary.json     counts (scans, fallbacks, local maps, loop closures)
 //   DIR/loop_closures.jsonl  every loop-closure candidate matched: accepted, or why not
+// and, when the log has upward, vertical or tilt lasers (mapping/volumetric_map.h):
+//   DIR/cloud.ply, mesh.ply   the 3-D point cloud and the cross-section mesh (PLY)
+//   DIR/sections.csv          a cross-section profile every 5 m (width, height, area)
+//   DIR/elevation.csv         the route's elevation every metre
+//   summary.json "volumetric" counts, the void volume (m^3) and the voxel counts
 // and prints its wall time to stdout; progress goes to stderr. Frames are fed in log order,
 // exactly as Core::Step will feed them. --odometry-only writes the raw odometry nearest each
 // scan's stamp instead of SLAM (the evaluator's reference check).
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -30,6 +36,13 @@
 #include "slam/slam2d.h"
 #ifdef ADIT_HAVE_ROSBAG
 #include "rosbag/bag_reader.h"
+#endif
+#ifdef ADIT_HAVE_MAPPING
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "mapping/products.h"
+#include "mapping/volumetric_map.h"
 #endif
 
 namespace adit::cli {
@@ -181,6 +194,81 @@ Status WriteGrid(const LoadedLog& log, int laser_id, const std::vector<StampedPo
   return WriteFileAtomic(dir + "/map.png", png.value());
 }
 
+#ifdef ADIT_HAVE_MAPPING
+// The 2-D SLAM pose at time t, interpolated between the trajectory's poses (one per
+// horizontal scan; clamped at its ends), placed in 3-D at z = 0 and level.
+// TODO(vertical SLAM): z and pitch come from nothing here, so a mine that climbs or dips is
+// mapped flat. slam/vertical_slam.h (VerticalSlam, issue 6 item 1, another helper's) gives
+// (x, y, z, yaw, pitch) per vertical scan; once `adit map` links adit_vertical_slam, feed it
+// AddHorizontal / AddVerticalScan in log order and take T_world_base() here instead.
+Eigen::Isometry3d PoseAt(const std::vector<StampedPose>& trajectory, TimeUs t) {
+  auto after = std::lower_bound(trajectory.begin(), trajectory.end(), t,
+                                [](const StampedPose& p, TimeUs time) { return p.time_us < time; });
+  Pose2 pose;
+  if (after == trajectory.begin()) {
+    pose = after->T_map_base;
+  } else if (after == trajectory.end()) {
+    pose = trajectory.back().T_map_base;
+  } else {
+    const StampedPose& a = *(after - 1);
+    const StampedPose& b = *after;
+    const double f = static_cast<double>(t - a.time_us) / static_cast<double>(b.time_us - a.time_us);
+    pose.x_m = a.T_map_base.x_m + f * (b.T_map_base.x_m - a.T_map_base.x_m);
+    pose.y_m = a.T_map_base.y_m + f * (b.T_map_base.y_m - a.T_map_base.y_m);
+    pose.yaw_rad = WrapAngle(a.T_map_base.yaw_rad + f * WrapAngle(b.T_map_base.yaw_rad - a.T_map_base.yaw_rad));
+  }
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = Eigen::AngleAxisd(pose.yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  T.translation() = Eigen::Vector3d(pose.x_m, pose.y_m, 0.0);
+  return T;
+}
+
+// The volumetric products, when the log has a laser for them; adds "volumetric" to
+// *summary (one JSON object line). Scans the map refuses are counted and the first reason
+// printed; a product that cannot be made (no faces) is named on stderr, not written empty.
+Status WriteVolumetric(const LoadedLog& log, const std::vector<StampedPose>& trajectory, const std::string& dir,
+                       std::string* summary) {
+  bool any = false;
+  for (const SensorInfo& s : log.sensors.sensors) any = any || mapping::IsVolumetricLaser(s.kind);
+  if (!any || trajectory.empty()) return std::nullopt;
+  Outcome<mapping::VolumetricMap> made = mapping::VolumetricMap::Create(mapping::MappingParams{});
+  if (!made.ok()) return made.error();
+  mapping::VolumetricMap& map = made.value();
+  std::int64_t refused = 0;
+  for (const Frame& frame : log.frames) {
+    const LaserScan* scan = std::get_if<LaserScan>(&frame.data);
+    double tilt_rad = 0.0;
+    if (const auto* tilt = std::get_if<TiltScan>(&frame.data)) scan = &tilt->scan, tilt_rad = tilt->tilt_rad;
+    if (scan == nullptr) continue;
+    const SensorInfo* sensor = log.sensors.Find(scan->sensor_id);
+    if (sensor == nullptr || !mapping::IsVolumetricLaser(sensor->kind)) continue;
+    if (Status st = map.AddScan(frame.time_us, *scan, tilt_rad, *sensor, PoseAt(trajectory, frame.time_us))) {
+      if (refused++ == 0) std::fprintf(stderr, "adit map: 3-D map skips %s\n", st->message.c_str());
+    }
+  }
+  const mapping::MapProducts p = mapping::MakeProducts(map, "slam2d, z = 0, level (no vertical SLAM yet)");
+  for (const std::string& why : p.missing) std::fprintf(stderr, "adit map: not written: %s\n", why.c_str());
+  if (p.cloud_ply) {
+    if (Status st = WriteFileAtomic(dir + "/cloud.ply", *p.cloud_ply)) return st;
+  }
+  if (p.mesh_ply) {
+    if (Status st = WriteFileAtomic(dir + "/mesh.ply", *p.mesh_ply)) return st;
+  }
+  if (Status st = WriteFileAtomic(dir + "/sections.csv", p.sections_csv)) return st;
+  if (Status st = WriteFileAtomic(dir + "/elevation.csv", p.elevation_csv)) return st;
+  // summary is one finished JSON object line: the object goes in before its closing brace.
+  if (summary->size() >= 2 && summary->compare(summary->size() - 2, 2, "}\n") == 0) {
+    std::string object = p.summary_json;
+    object.insert(object.size() - 1, ",\"refused_scans\":" + std::to_string(refused));
+    summary->insert(summary->size() - 2, ",\"volumetric\":" + object);
+  }
+  std::printf("adit map: 3-D: %lld scans, %lld sections, %zu mesh faces, void volume %.1f m^3\n",
+              static_cast<long long>(map.stats().scans), static_cast<long long>(map.stats().sections),
+              map.mesh().faces.size(), p.volume.volume_m3);
+  return std::nullopt;
+}
+#endif
+
 int Fail(const std::string& message, int code) {
   std::fprintf(stderr, "adit: %s\n", message.c_str());
   return code;
@@ -212,6 +300,9 @@ int RunMap(const MapArgs& args) {
     run = RunSlam(log.value(), laser_id, odom_id, params, args.quiet);
   }
   const double slam_s = SecondsSince(slam_start);
+#ifdef ADIT_HAVE_MAPPING
+  if (Status s = WriteVolumetric(log.value(), run.trajectory, args.out_dir, &run.summary)) return Fail(s->message, 2);
+#endif
   if (Status s = WriteFileAtomic(args.out_dir + "/trajectory.tum", TumText(run.trajectory))) return Fail(s->message, 2);
   if (!run.graph.vertices.empty()) {
     const std::string g2o = slam::WritePoseGraph(run.graph, slam::GraphFormat::kG2o);

@@ -51,9 +51,18 @@ bool VolumetricMap::Moved(std::map<std::uint16_t, Eigen::Vector3d>* last, std::u
 
 // Step 5.
 void VolumetricMap::AdvanceRoute(const Eigen::Isometry3d& T_map_base) {
+  // The odometer moves in steps of at least kRouteStep_m: an estimated pose jitters by
+  // millimetres at 75 Hz, and summing the jitter would make a standing vehicle drive.
+  constexpr double kRouteStep_m = 0.05;
   const Eigen::Vector3d p = T_map_base.translation();
-  if (last_base_) route_m_ += (p - *last_base_).norm();
-  last_base_ = p;
+  if (!last_base_) {
+    last_base_ = p;
+  } else if ((p - *last_base_).norm() >= kRouteStep_m) {
+    route_m_ += (p - *last_base_).norm();
+    last_base_ = p;
+  } else if (!elevation_.empty()) {
+    return;
+  }
   if (route_m_ < next_elevation_m_) return;
   ElevationSample s{route_m_, p, 0.0};
   if (!elevation_.empty()) {
