@@ -1,0 +1,179 @@
+#include "slam/vertical_slam.h"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include "base/check.h"
+
+namespace adit::slam {
+
+Eigen::Isometry3d ToIsometry(const Pose3& pose) {
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = (Eigen::AngleAxisd(pose.yaw_rad, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(pose.pitch_rad, Eigen::Vector3d::UnitY()))
+                   .toRotationMatrix();
+  T.translation() = Eigen::Vector3d(pose.x_m, pose.y_m, pose.z_m);
+  return T;
+}
+
+Pose3 FromIsometry(const Eigen::Isometry3d& T) {
+  const Eigen::Matrix3d& R = T.linear();
+  Pose3 pose;
+  pose.x_m = T.translation().x();
+  pose.y_m = T.translation().y();
+  pose.z_m = T.translation().z();
+  // R = Rz(yaw) Ry(pitch) Rx(roll): R(2,0) = -sin(pitch), R(1,0) / R(0,0) = tan(yaw).
+  pose.pitch_rad = std::asin(std::clamp(-R(2, 0), -1.0, 1.0));
+  pose.yaw_rad = std::atan2(R(1, 0), R(0, 0));
+  return pose;
+}
+
+bool VerticalSlamParams::IsValid(std::string* why) const {
+  auto fail = [why](const char* text) {
+    if (why != nullptr) *why = text;
+    return false;
+  };
+  if (!(key_distance_m > 0.0 && key_distance_m <= 100.0)) return fail("key_distance_m must be in (0, 100]");
+  if (!(key_pitch_rad > 0.0 && key_pitch_rad <= 1.0)) return fail("key_pitch_rad must be in (0, 1]");
+  if (!(key_yaw_rad > 0.0 && key_yaw_rad <= 3.2)) return fail("key_yaw_rad must be in (0, 3.2]");
+  if (!matcher.IsValid(why)) return false;
+  return filters.IsValid(why);
+}
+
+VerticalSlam::VerticalSlam(const VerticalSlamParams& params, const Pose3& T_world_base_start)
+    : params_(params),
+      T_world_base_(ToIsometry(T_world_base_start)),
+      T_world_key_(ToIsometry(T_world_base_start)) {
+  ADIT_CHECK(params_.IsValid(nullptr));
+}
+
+void VerticalSlam::AddHorizontal(TimeUs time_us, const Pose2& T_map_base, const PointCloud2& horizontal_base) {
+  if (!has_horizontal_) {  // only differences matter: the first estimate is the origin
+    T_map_base_h_at_scan_ = T_map_base;
+    T_map_base_h_at_key_ = T_map_base;
+    has_horizontal_ = true;
+  }
+  T_map_base_h_ = T_map_base;
+  horizontal_base_ = horizontal_base;
+}
+
+void VerticalSlam::MakeKey(const PlaneScan& scan) {
+  key_ = scan;
+  has_key_ = true;
+  // The key frame is rebuilt roll-free, so composing yaw and pitch never creeps into roll.
+  T_world_key_ = ToIsometry(FromIsometry(T_world_base_));
+  T_map_base_h_at_key_ = T_map_base_h_;
+  u_horizontal_since_key_m_ = 0.0;
+  T_key_base_plane_ = Pose2{};
+  ++stats_.keys;
+}
+
+// Step 5: forward, height and pitch from the plane; lateral and yaw from the horizontal.
+Eigen::Isometry3d VerticalSlam::KeyToBase(const Pose2& T_key_base_plane) const {
+  const Pose2 h = Between(T_map_base_h_at_key_, T_map_base_h_);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = (Eigen::AngleAxisd(h.yaw_rad, Eigen::Vector3d::UnitZ()) *
+                Eigen::AngleAxisd(-T_key_base_plane.yaw_rad, Eigen::Vector3d::UnitY()))
+                   .toRotationMatrix();
+  T.translation() = Eigen::Vector3d(T_key_base_plane.x_m, h.y_m, T_key_base_plane.y_m);
+  return T;
+}
+
+VerticalSlamUpdate VerticalSlam::AddVerticalScan(TimeUs time_us, const LaserScan& scan,
+                                                 const MountPose& T_base_sensor) {
+  VerticalSlamUpdate update;
+  ++stats_.scans;
+  // Step 3 first: the guess is needed whatever happens to the scan.
+  const double forward_m = Between(T_map_base_h_at_scan_, T_map_base_h_).x_m;
+  T_map_base_h_at_scan_ = T_map_base_h_;
+  Pose2 guess = T_key_base_plane_ * Pose2{forward_m, 0.0, 0.0};
+  // The forward distance since the key comes from the horizontal estimate alone, never from
+  // earlier plane matches: the matcher's prior on u is then anchored to the horizontal
+  // estimate, and a small grip of noisy near returns on u cannot add up scan after scan.
+  u_horizontal_since_key_m_ += forward_m * std::cos(T_key_base_plane_.yaw_rad);
+  guess.x_m = u_horizontal_since_key_m_;
+
+  PlaneScan plane;  // step 1
+  plane.origin_m = Eigen::Vector2d(T_base_sensor.x_m, T_base_sensor.z_m);
+  PointCloud2& points = plane.points;
+  std::string why;
+  if (!VerticalScanToPlane(scan, T_base_sensor, &points, &why)) {
+    update.failure = why;
+  } else {
+    if (params_.filters.wall_filter) {  // step 2
+      update.wall = FindWallCrossing(horizontal_base_, T_base_sensor.y_m, params_.filters);
+      if (update.wall.grazed) {
+        update.wall_points_dropped = DropBeyond(update.wall.forward_m - params_.filters.wall_margin_m, &points);
+        if (update.wall_points_dropped > 0) ++stats_.wall_filtered_scans;
+      }
+    }
+    update.points = points.size();
+    if (points.size() < params_.matcher.points_min) {
+      update.failure = "vertical scan: only " + std::to_string(points.size()) + " real returns (points_min " +
+                       std::to_string(params_.matcher.points_min) + ")";
+    }
+  }
+  if (update.ok() && !points.empty()) last_plane_points_ = points;
+
+  if (update.ok() && !has_key_) {  // the first usable scan starts the chain where we are
+    T_key_base_plane_ = guess;
+    T_world_base_ = T_world_key_ * KeyToBase(guess);
+    MakeKey(plane);
+    update.new_key = true;
+    update.T_world_base = T_world_base();
+    ++stats_.matched;
+    return update;
+  }
+  if (update.ok()) {  // step 4
+    const PlaneMatchResult match = MatchPlaneScans(key_, plane, guess, params_.matcher);
+    if (match.ok()) {
+      T_key_base_plane_ = match.T_ref_scan;
+      update.matched = true;
+      update.degenerate = match.degenerate;
+      ++stats_.matched;
+      stats_.degenerate += match.degenerate ? 1 : 0;
+    } else {
+      update.failure = "vertical scan match: " + match.failure;
+    }
+  }
+  if (!update.ok()) {
+    T_key_base_plane_ = guess;
+    ++stats_.failures;
+  }
+  T_world_base_ = T_world_key_ * KeyToBase(T_key_base_plane_);  // step 5
+  update.T_world_base = T_world_base();
+
+  const Pose2 h = Between(T_map_base_h_at_key_, T_map_base_h_);  // step 6
+  const bool moved = std::abs(T_key_base_plane_.x_m) >= params_.key_distance_m ||
+                     std::abs(T_key_base_plane_.yaw_rad) >= params_.key_pitch_rad ||
+                     std::abs(h.yaw_rad) >= params_.key_yaw_rad;
+  if (update.matched && moved) {
+    MakeKey(plane);
+    update.new_key = true;
+  } else if (!update.matched && points.size() >= params_.matcher.points_min) {
+    MakeKey(plane);  // a usable scan that does not match: restart the chain here
+    update.new_key = true;
+  }
+  return update;
+}
+
+HorizontalFilterResult VerticalSlam::FilterHorizontal(const LaserScan& scan, const MountPose& T_base_sensor) const {
+  if (!params_.filters.floor_filter) {
+    HorizontalFilterResult result;
+    result.scan = scan;
+    result.not_applied = "floor_filter is off";
+    return result;
+  }
+  std::string why;
+  if (!IsLevelMount(T_base_sensor, &why) || last_plane_points_.empty()) {
+    HorizontalFilterResult result;
+    result.scan = scan;
+    result.not_applied = why.empty() ? "no vertical scan with returns yet" : why;
+    return result;
+  }
+  const double cut_m = FindPlaneCut(last_plane_points_, T_base_sensor.z_m, params_.filters);
+  return FilterHorizontalScan(scan, T_base_sensor, cut_m, params_.filters);
+}
+
+}  // namespace adit::slam

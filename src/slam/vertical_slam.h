@@ -1,0 +1,146 @@
+// Vertical SLAM: the height and pitch of the vehicle from a forward laser whose scan plane
+// is turned 90 degrees (SensorKind::kLaserVertical), combined with the horizontal 2-D
+// estimate (x, y, yaw; slam/slam2d.h) into a pose (x, y, z, yaw, pitch). A pure class: no
+// clock, file, thread or randomness; the same calls give the same numbers.
+//
+// Source: S. Thrun et al., "A system for volumetric robotic mapping of abandoned mines",
+// CMU-CS-02-185 / ICRA 2003: "a second laser ... pointed forward, turned 90 degrees ... is
+// used for SLAM in the vertical plane, which gives the vehicle's pitch and the height
+// change", and "horizontal data removes artifacts from the vertical scans and vice versa"
+// (slam/vertical_slam_filters.h). docs/vertical-slam.md has the model and its figures.
+//
+// Per vertical scan (AddVerticalScan):
+//   1. Plane points (u, w) = (base x, base z) of the scan's real returns.
+//   2. Wall-grazing filter with the latest horizontal returns (AddHorizontal).
+//   3. Guess: the last scan's pose in the key frame, advanced by the forward component of the
+//      horizontal increment since then (no height or pitch change), with u replaced by the
+//      forward distance since the key by the horizontal estimate alone (the matcher's prior).
+//   4. Match against the newest key scan (slam/vertical_plane_matcher.h: point-to-polyline,
+//      weighted for grazing incidence; why not slam/scan_matcher.h as is is said there).
+//      Floor and roof are two lines along u, so u is usually degenerate: the matcher leaves it
+//      at the guess, which is the horizontal estimate's forward distance. A face across the
+//      drift fixes u itself.
+//   5. 3-D pose: T_world_base = T_world_key * T_key_base, where T_key_base takes forward
+//      distance, height and pitch from the plane match and lateral motion and yaw from the
+//      horizontal increment since the key.
+//   6. Key scan: after key_distance_m forward, key_pitch_rad of pitch or key_yaw_rad of yaw
+//      since the key, the scan becomes a key.
+//   A failed match (too few points, no fit) keeps the guess -- dead reckoning on the
+//   horizontal estimate at the last pitch -- and says why; a scan with enough points then
+//   restarts the key chain, so the next scans match again.
+//
+// Pitch follows sim::VehiclePose3 and ROS REP 103: rotation about base y, nose up is
+// negative. The plane match's angle (from u towards w) is therefore -pitch. Pitch is
+// relative: the estimate starts at the pitch given to the constructor (level by default).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "base/frame.h"
+#include "base/pose2.h"
+#include "base/time.h"
+#include "slam/point_cloud2.h"
+#include "slam/vertical_plane_matcher.h"
+#include "slam/vertical_slam_filters.h"
+
+namespace adit::slam {
+
+// A vehicle pose in 3-D without roll: T_world_base = Translation(x, y, z) Rz(yaw) Ry(pitch).
+struct Pose3 {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double z_m = 0.0;
+  double yaw_rad = 0.0;
+  double pitch_rad = 0.0;  // about base y; nose up is negative (REP 103)
+};
+
+Eigen::Isometry3d ToIsometry(const Pose3& pose);
+// Yaw and pitch of R = Rz(yaw) Ry(pitch) Rx(roll), roll dropped.
+Pose3 FromIsometry(const Eigen::Isometry3d& T);
+
+struct VerticalSlamParams {
+  double key_distance_m = 0.5;     // forward motion that makes a new key (floor seen ~10 m ahead)
+  double key_pitch_rad = 0.02;     // ... or this pitch change (1.1 deg)
+  double key_yaw_rad = 0.05;       // ... or this yaw: the plane then cuts the drift elsewhere
+  PlaneMatchParams matcher;
+  VerticalFilterParams filters;
+
+  template <class V>
+  void VisitFields(V& v) {
+    v.Field("key_distance_m", key_distance_m, "m", "forward motion from the last key that makes a key");
+    v.Field("key_pitch_rad", key_pitch_rad, "rad", "pitch change from the last key that makes a key");
+    v.Field("key_yaw_rad", key_yaw_rad, "rad", "yaw change from the last key that makes a key");
+    v.Group("matcher", matcher, "vertical-plane matcher (slam/vertical_plane_matcher.h)");
+    v.Group("filters", filters, "wall-grazing and floor-hit filters (slam/vertical_slam_filters.h)");
+  }
+  bool IsValid(std::string* why) const;
+};
+
+// What one AddVerticalScan did.
+struct VerticalSlamUpdate {
+  Pose3 T_world_base;             // the pose after this scan (on failure: the guess)
+  bool matched = false;           // the plane match was used
+  bool degenerate = false;        // the match left a direction (usually forward) to the guess
+  bool new_key = false;           // this scan is a key scan now
+  int points = 0;                 // plane points after the filter
+  int wall_points_dropped = 0;    // plane points dropped as returns of a grazed wall
+  WallCrossing wall;              // the wall the plane meets, from the horizontal scan
+  std::string failure;            // empty on success; else why the scan was not used
+
+  bool ok() const { return failure.empty(); }
+};
+
+struct VerticalSlamStats {
+  std::int64_t scans = 0;
+  std::int64_t matched = 0;
+  std::int64_t failures = 0;
+  std::int64_t keys = 0;
+  std::int64_t degenerate = 0;
+  std::int64_t wall_filtered_scans = 0;
+};
+
+class VerticalSlam {
+ public:
+  // params must be valid (checked); T_world_base_start is the pose at the first scan.
+  explicit VerticalSlam(const VerticalSlamParams& params, const Pose3& T_world_base_start = {});
+
+  // The horizontal estimate now: T_map_base of the 2-D SLAM (only differences matter) and
+  // the horizontal scan's returns in the base frame in beam order (ScanToPointCloud), for the
+  // wall-grazing filter. Call it before the vertical scan of the same instant.
+  void AddHorizontal(TimeUs time_us, const Pose2& T_map_base, const PointCloud2& horizontal_base);
+
+  // One vertical scan with its mount (plane = base x-z). Times must not decrease.
+  VerticalSlamUpdate AddVerticalScan(TimeUs time_us, const LaserScan& scan, const MountPose& T_base_sensor);
+
+  // The floor-hit filter for a horizontal scan, from the last vertical scan that had points
+  // (nothing is dropped before one). Returns the scan to give the 2-D SLAM.
+  HorizontalFilterResult FilterHorizontal(const LaserScan& scan, const MountPose& T_base_sensor) const;
+
+  Pose3 T_world_base() const { return FromIsometry(T_world_base_); }
+  const VerticalSlamStats& stats() const { return stats_; }
+  const VerticalSlamParams& params() const { return params_; }
+
+ private:
+  void MakeKey(const PlaneScan& scan);
+  Eigen::Isometry3d KeyToBase(const Pose2& T_key_base_plane) const;
+
+  VerticalSlamParams params_;
+  Eigen::Isometry3d T_world_base_;
+  Eigen::Isometry3d T_world_key_;
+  PlaneScan key_;                   // the key scan's plane points, in its frame
+  bool has_key_ = false;
+  bool has_horizontal_ = false;
+  Pose2 T_key_base_plane_;          // last scan in the newest key's plane frame
+  double u_horizontal_since_key_m_ = 0.0;  // forward distance since the key, horizontal only
+  Pose2 T_map_base_h_;              // latest horizontal estimate
+  Pose2 T_map_base_h_at_key_;       // horizontal estimate when the newest key was made
+  Pose2 T_map_base_h_at_scan_;      // horizontal estimate at the last vertical scan
+  PointCloud2 horizontal_base_;     // latest horizontal returns
+  PointCloud2 last_plane_points_;   // latest vertical plane points, for the floor-hit filter
+  VerticalSlamStats stats_;
+};
+
+}  // namespace adit::slam

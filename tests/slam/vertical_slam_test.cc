@@ -1,0 +1,294 @@
+// Tests of vertical SLAM (slam/vertical_slam.h), its plane matcher and its filters, on scans
+// the simulator casts in worlds built in code (vertical_slam_sim.h): the height and pitch
+// along a simulated 5 % ramp against the simulator's truth; the identity on a flat floor; the
+// wall-grazing filter and the floor-hit filter each shown to matter by a case that goes wrong
+// without it; degenerate scans (empty, NaN, all "nothing within range", a mount that is not
+// vertical) give a failure value, not a crash; the same calls give the same numbers.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "slam/scan_matcher.h"
+#include "slam/vertical_plane_matcher.h"
+#include "slam/vertical_slam.h"
+#include "vertical_slam_sim.h"
+
+namespace adit::slam {
+namespace {
+
+const MountPose kHorizontalMount = sim::DefaultMount(SensorKind::kLaserHorizontal);
+const MountPose kVerticalMount = sim::DefaultMount(SensorKind::kLaserVertical);
+
+PlaneScan ToPlane(const LaserScan& scan) {
+  PlaneScan plane;
+  plane.origin_m = Eigen::Vector2d(kVerticalMount.x_m, kVerticalMount.z_m);
+  std::string why;
+  REQUIRE(VerticalScanToPlane(scan, kVerticalMount, &plane.points, &why));
+  return plane;
+}
+
+// Drives `world` from plan pose `from` along +x by `length_m` in steps of `step_m`, feeding
+// the true plan pose plus the simulator's wheel odometry noise as the horizontal estimate.
+struct DriveResult {
+  double z_error_end_m = 0.0;
+  double pitch_error_max_rad = 0.0;  // once the vehicle is settled on the grade
+  double truth_rise_m = 0.0;
+  VerticalSlamStats stats;
+};
+
+DriveResult DriveRamp(const sim::World& world, double x_from_m, double x_to_m, double step_m,
+                      double settled_from_m, double settled_to_m, std::uint64_t seed) {
+  sim::LaserParams laser;
+  sim::Rng rng(seed);
+  sim::OdometryModel odometry(sim::OdometryParams{}, 4);
+  Pose2 plan{x_from_m, 0.0, 0.0};
+  const Pose3 start = vs_testing::TruthPose3(
+      sim::VehiclePose3(world, plan, vs_testing::kVehicleLength_m, vs_testing::kVehicleWidth_m));
+  VerticalSlam slam(VerticalSlamParams{}, start);
+  DriveResult result;
+  Pose2 previous = plan;
+  for (std::int64_t k = 0; plan.x_m <= x_to_m; ++k) {
+    plan.x_m = x_from_m + static_cast<double>(k) * step_m;
+    const vs_testing::Reading r = vs_testing::Sense(world, plan, laser, rng);
+    const Odometry odo = odometry.Update(previous, plan, sim::OdometryBias{}, rng);
+    previous = plan;
+    const HorizontalFilterResult filtered = slam.FilterHorizontal(r.horizontal, kHorizontalMount);
+    slam.AddHorizontal(k * 13333, Pose2{odo.x_m, odo.y_m, odo.yaw_rad},
+                       ScanToPointCloud(filtered.scan, kHorizontalMount));
+    const VerticalSlamUpdate u = slam.AddVerticalScan(k * 13333, r.vertical, kVerticalMount);
+    REQUIRE(u.ok());
+    const Pose3 truth = vs_testing::TruthPose3(r.T_world_base);
+    result.z_error_end_m = (u.T_world_base.z_m - start.z_m) - (truth.z_m - start.z_m);
+    result.truth_rise_m = truth.z_m - start.z_m;
+    if (plan.x_m >= settled_from_m && plan.x_m <= settled_to_m) {
+      result.pitch_error_max_rad =
+          std::max(result.pitch_error_max_rad, std::abs(u.T_world_base.pitch_rad - truth.pitch_rad));
+    }
+  }
+  result.stats = slam.stats();
+  return result;
+}
+
+TEST_CASE("On a simulated 5 % ramp the height and pitch follow the simulator's truth") {
+  vs_testing::RampSpec spec;
+  spec.grade_m = 30.0;
+  const sim::World world = vs_testing::RampWorld(spec);
+  // From level floor 5 m before the grade to its top, in 2 cm steps (75 Hz at 1.5 m/s).
+  const DriveResult r = DriveRamp(world, -5.0, 30.0, 0.02, 3.0, 28.0, 7);
+  CHECK(r.truth_rise_m == Approx(1.5).margin(1e-6));
+  CHECK(std::abs(r.z_error_end_m) <= 0.05);        // 3 % of the 1.5 m climbed
+  CHECK(r.pitch_error_max_rad <= 3e-3);            // 6 % of the 50 mrad grade
+  CHECK(r.stats.failures == 0);
+  CHECK(r.stats.keys >= 60);                       // the key chain really ran (0.5 m keys)
+}
+
+TEST_CASE("On a flat floor, standing still, the pose stays the identity") {
+  vs_testing::RampSpec spec;
+  spec.grade = 0.0;
+  const sim::World world = vs_testing::RampWorld(spec);
+  sim::Rng rng(3);
+  const Pose2 plan{-10.0, 0.0, 0.0};
+  VerticalSlam slam{VerticalSlamParams{}};
+  for (int k = 0; k < 200; ++k) {  // 200 noisy scans from one pose
+    const vs_testing::Reading r = vs_testing::Sense(world, plan, sim::LaserParams{}, rng);
+    slam.AddHorizontal(k * 13333, Pose2{}, ScanToPointCloud(r.horizontal, kHorizontalMount));
+    REQUIRE(slam.AddVerticalScan(k * 13333, r.vertical, kVerticalMount).ok());
+  }
+  const Pose3 p = slam.T_world_base();
+  CHECK(std::abs(p.x_m) < 0.02);
+  CHECK(std::abs(p.y_m) < 1e-12);
+  CHECK(std::abs(p.z_m) < 0.005);
+  CHECK(std::abs(p.pitch_rad) < 5e-4);
+  CHECK(std::abs(p.yaw_rad) < 1e-12);
+  CHECK(slam.stats().keys == 1);
+
+  // And a noise-free scan matched to itself is the identity to rounding.
+  sim::LaserParams exact;
+  exact.range_sigma_m = 0.0;
+  const PlaneScan a = ToPlane(vs_testing::Sense(world, plan, exact, rng).vertical);
+  const PlaneMatchResult m = MatchPlaneScans(a, a, Pose2{}, PlaneMatchParams{});
+  REQUIRE(m.ok());
+  CHECK(std::abs(m.T_ref_scan.x_m) < 1e-8);
+  CHECK(std::abs(m.T_ref_scan.y_m) < 1e-8);
+  CHECK(std::abs(m.T_ref_scan.yaw_rad) < 1e-8);
+  CHECK(m.degenerate);  // floor, roof and a face 30 m off: u is held by the prior
+}
+
+TEST_CASE("A known pitch and height step between two noise-free scans is recovered") {
+  vs_testing::RampSpec spec;
+  const sim::World world = vs_testing::RampWorld(spec);
+  sim::LaserParams exact;
+  exact.range_sigma_m = 0.0;
+  sim::Rng rng(1);
+  // Both on the grade: the same view, so the truth relative pose is the plan step along it.
+  const vs_testing::Reading a = vs_testing::Sense(world, Pose2{10.0, 0.0, 0.0}, exact, rng);
+  const vs_testing::Reading b = vs_testing::Sense(world, Pose2{10.4, 0.0, 0.0}, exact, rng);
+  const Eigen::Isometry3d T_a_b = a.T_world_base.inverse() * b.T_world_base;
+  const PlaneMatchResult m =
+      MatchPlaneScans(ToPlane(a.vertical), ToPlane(b.vertical), Pose2{T_a_b.translation().x(), 0.03, 0.01},
+                      PlaneMatchParams{});
+  REQUIRE(m.ok());
+  CHECK(m.T_ref_scan.x_m == Approx(T_a_b.translation().x()).margin(1e-3));
+  CHECK(m.T_ref_scan.y_m == Approx(T_a_b.translation().z()).margin(1e-4));
+  CHECK(m.T_ref_scan.yaw_rad == Approx(0.0).margin(1e-5));
+}
+
+// The wall-grazing filter's detection: a vehicle yawed 0.17 rad towards the left wall of a
+// straight 4 m drift; the vertical plane meets that wall ~12 m ahead at ~10 degrees. (That
+// dropping these returns improves the estimate is NOT shown: docs/vertical-slam.md, misses;
+// the filter is off by default.)
+TEST_CASE("The wall-grazing filter finds the wall the vertical plane grazes") {
+  // The crossing itself: found ahead, at a grazing incidence of about 10 degrees.
+  const sim::World world = vs_testing::BendWorld(60.0, 0.0, 0.0);
+  sim::Rng rng(2);
+  const vs_testing::Reading r = vs_testing::Sense(world, Pose2{5.0, 0.0, 0.17}, sim::LaserParams{}, rng);
+  const WallCrossing c = FindWallCrossing(ScanToPointCloud(r.horizontal, kHorizontalMount), 0.0, VerticalFilterParams{});
+  REQUIRE(c.found);
+  CHECK(c.grazed);
+  CHECK(c.incidence_rad == Approx(0.17).margin(0.03));
+  CHECK(c.forward_m == Approx(2.0 / std::sin(0.17)).margin(0.3));  // from the base origin
+
+  // Switched on, VerticalSlam drops the vertical returns from there on.
+  VerticalSlamParams params;
+  params.filters.wall_filter = true;
+  VerticalSlam slam(params);
+  slam.AddHorizontal(0, Pose2{}, ScanToPointCloud(r.horizontal, kHorizontalMount));
+  const VerticalSlamUpdate u = slam.AddVerticalScan(0, r.vertical, kVerticalMount);
+  REQUIRE(u.ok());
+  CHECK(u.wall.grazed);
+  CHECK(u.wall_points_dropped > 5);
+}
+
+TEST_CASE("A dead end square ahead is not grazed: its returns stay and fix the forward distance") {
+  const sim::World world = vs_testing::BendWorld(20.0, 0.0, 0.0);
+  sim::Rng rng(2);
+  const vs_testing::Reading r = vs_testing::Sense(world, Pose2{5.0, 0.0, 0.0}, sim::LaserParams{}, rng);
+  const WallCrossing c = FindWallCrossing(ScanToPointCloud(r.horizontal, kHorizontalMount), 0.0, VerticalFilterParams{});
+  REQUIRE(c.found);
+  CHECK_FALSE(c.grazed);
+  CHECK(c.forward_m == Approx(15.0).margin(0.1));  // the dead end at x 20, 15 m ahead
+}
+
+// Consecutive horizontal scans matched in 2-D as the vehicle drives over the foot of the
+// grade (level floor, then 5 %): while it pitches, the horizontal plane cuts the rising
+// floor along a line across the drift that races away, and the 2-D matcher, with nothing
+// else along the drift, reads it as motion. Returns the summed error of the matched forward
+// distance against the truth plan steps.
+double ForwardErrorOverTheFoot(bool floor_filter, std::int64_t* dropped) {
+  vs_testing::RampSpec spec;
+  const sim::World world = vs_testing::RampWorld(spec);
+  VerticalFilterParams filters;
+  ScanMatchParams matcher;
+  matcher.correlative_on_poor_fit = false;
+  sim::Rng rng(9);
+  const double step_m = 0.0067;  // 0.5 m/s at 75 Hz
+  PointCloud2 previous;
+  double error_m = 0.0;
+  *dropped = 0;
+  for (int k = 0; k <= 450; ++k) {
+    const Pose2 plan{-1.0 + step_m * k, 0.0, 0.0};
+    const vs_testing::Reading r = vs_testing::Sense(world, plan, sim::LaserParams{}, rng);
+    LaserScan horizontal = r.horizontal;
+    if (floor_filter) {
+      const PlaneScan plane = ToPlane(r.vertical);
+      const HorizontalFilterResult f = FilterHorizontalScan(
+          horizontal, kHorizontalMount, FindPlaneCut(plane.points, kHorizontalMount.z_m, filters), filters);
+      horizontal = f.scan;
+      *dropped += f.dropped;
+    }
+    const PointCloud2 cloud = ScanToPointCloud(horizontal, kHorizontalMount);
+    if (k > 0) {
+      const ScanMatchResult m = MatchScans(previous, cloud, Pose2{step_m, 0.0, 0.0}, matcher);
+      REQUIRE(m.ok());
+      error_m += m.T_ref_scan.x_m - step_m;
+    }
+    previous = cloud;
+  }
+  return std::abs(error_m);
+}
+
+TEST_CASE("The floor-hit filter keeps the rising floor out of the horizontal scans at a grade change") {
+  std::int64_t dropped_with = 0, dropped_without = 0;
+  const double with_m = ForwardErrorOverTheFoot(true, &dropped_with);
+  const double without_m = ForwardErrorOverTheFoot(false, &dropped_without);
+  // 450 scan-to-scan matches: 0.98 m with the filter (small biases of the chained 2-D
+  // matches, all in the same direction), 28 m without (seed 9).
+  CHECK(with_m < 2.0);
+  CHECK(without_m > 10.0);
+  CHECK(without_m > 10.0 * with_m);
+  CHECK(dropped_with > 1000);
+}
+
+TEST_CASE("Degenerate vertical scans give a failure value, never a crash") {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  LaserScan base;
+  base.angle_min_rad = -1.5707963267948966;
+  base.angle_increment_rad = 3.14159265358979323846 / 180.0;
+  base.range_max_m = 80.0f;
+  std::vector<LaserScan> bad(4, base);
+  bad[1].ranges_m.assign(181, nan);      // all NaN
+  bad[2].ranges_m.assign(181, 80.0f);    // all "nothing within range"
+  bad[3].ranges_m.assign(181, 0.0f);     // all "no valid return"
+  for (const LaserScan& scan : bad) {    // bad[0]: no beams at all
+    VerticalSlam slam{VerticalSlamParams{}};
+    slam.AddHorizontal(0, Pose2{}, PointCloud2{});
+    slam.AddHorizontal(1, Pose2{0.3, 0.0, 0.0}, PointCloud2{});
+    const VerticalSlamUpdate u = slam.AddVerticalScan(1, scan, kVerticalMount);
+    CHECK_FALSE(u.ok());
+    CHECK(u.failure.find("real returns") != std::string::npos);
+    CHECK(u.T_world_base.x_m == Approx(0.3));  // dead reckoning on the horizontal estimate
+    CHECK(std::isfinite(u.T_world_base.z_m));
+    CHECK(slam.stats().failures == 1);
+    // The floor-hit filter has no profile yet: it leaves the horizontal scan alone.
+    const HorizontalFilterResult f = slam.FilterHorizontal(scan, kHorizontalMount);
+    CHECK(f.dropped == 0);
+    CHECK_FALSE(f.not_applied.empty());
+  }
+  // A good scan with a mount whose plane is not vertical.
+  vs_testing::RampSpec spec;
+  const sim::World world = vs_testing::RampWorld(spec);
+  sim::Rng rng(1);
+  const vs_testing::Reading r = vs_testing::Sense(world, Pose2{-10.0, 0.0, 0.0}, sim::LaserParams{}, rng);
+  VerticalSlam slam{VerticalSlamParams{}};
+  const VerticalSlamUpdate u = slam.AddVerticalScan(0, r.vertical, kHorizontalMount);
+  CHECK_FALSE(u.ok());
+  CHECK(u.failure.find("not the base x-z plane") != std::string::npos);
+  // The matcher and the filters on empty and NaN input.
+  const PlaneMatchResult m = MatchPlaneScans(PlaneScan{}, PlaneScan{}, Pose2{}, PlaneMatchParams{});
+  CHECK_FALSE(m.ok());
+  CHECK_FALSE(FindWallCrossing(PointCloud2{}, 0.0, VerticalFilterParams{}).found);
+  CHECK(FindPlaneCut(PointCloud2{}, 0.5, VerticalFilterParams{}) == kNoCut_m);
+  CHECK(FilterHorizontalScan(bad[1], kHorizontalMount, 3.0, VerticalFilterParams{}).dropped == 0);
+  PlaneScan nan_guess = ToPlane(r.vertical);
+  CHECK_FALSE(MatchPlaneScans(nan_guess, nan_guess, Pose2{std::nan(""), 0.0, 0.0}, PlaneMatchParams{}).ok());
+}
+
+TEST_CASE("The same calls give the same numbers") {
+  vs_testing::RampSpec spec;
+  spec.grade_m = 10.0;
+  const sim::World world = vs_testing::RampWorld(spec);
+  const DriveResult a = DriveRamp(world, -2.0, 4.0, 0.02, 0.0, 0.0, 11);
+  const DriveResult b = DriveRamp(world, -2.0, 4.0, 0.02, 0.0, 0.0, 11);
+  CHECK(a.z_error_end_m == b.z_error_end_m);
+  CHECK(a.stats.keys == b.stats.keys);
+}
+
+TEST_CASE("Params are validated") {
+  VerticalSlamParams params;
+  std::string why;
+  CHECK(params.IsValid(&why));
+  params.key_distance_m = 0.0;
+  CHECK_FALSE(params.IsValid(&why));
+  CHECK(why.find("key_distance_m") != std::string::npos);
+  params = VerticalSlamParams{};
+  params.filters.wall_incidence_rad_min = 2.0;
+  CHECK_FALSE(params.IsValid(&why));
+  params = VerticalSlamParams{};
+  params.matcher.guess_u_sigma_m = 0.0;
+  CHECK_FALSE(params.IsValid(&why));
+}
+
+}  // namespace
+}  // namespace adit::slam
