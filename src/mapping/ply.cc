@@ -96,6 +96,26 @@ std::size_t SizeOf(PlyType type) {
 
 bool IsInteger(PlyType type) { return type != PlyType::kFloat32 && type != PlyType::kFloat64; }
 
+// The range of an integer type (an ASCII value must fit its declared type, as binary ones do).
+std::int64_t MinOf(PlyType type) {
+  switch (type) {
+    case PlyType::kInt8: return -128;
+    case PlyType::kInt16: return -32768;
+    case PlyType::kInt32: return INT32_MIN;
+    default: return 0;
+  }
+}
+std::int64_t MaxOf(PlyType type) {
+  switch (type) {
+    case PlyType::kInt8: return 127;
+    case PlyType::kUint8: return 255;
+    case PlyType::kInt16: return 32767;
+    case PlyType::kUint16: return 65535;
+    case PlyType::kInt32: return INT32_MAX;
+    default: return UINT32_MAX;
+  }
+}
+
 // One header line (already split into words) into the header; false with *why on error.
 bool HeaderLine(const std::vector<std::string_view>& w, PlyHeader* h, bool* have_format, std::string* why) {
   if (w[0] == "comment" || w[0] == "obj_info") return true;
@@ -220,6 +240,7 @@ class BodyReader {
       if (r.ec != std::errc() || r.ptr != word.data() + word.size()) {
         return (*why = "'" + std::string(word) + "' is not an integer", false);
       }
+      if (v < MinOf(type) || v > MaxOf(type)) return (*why = "'" + std::string(word) + "' does not fit its type", false);
       *value = static_cast<double>(v);
       return true;
     }
@@ -295,7 +316,8 @@ Status ReadElement(const PlyElement& e, BodyReader* body, const std::string& nam
       if (count < 0) return Error{where + "a negative list length"};
       const bool indices = is_face && k == roles.indices;
       if (indices && count != 3) return Error{where + "a face of " + std::to_string(static_cast<std::int64_t>(count)) + " vertices; only triangles are read"};
-      for (int j = 0; j < static_cast<int>(count); ++j) {
+      const std::int64_t items = static_cast<std::int64_t>(count);  // <= UINT32_MAX by type
+      for (std::int64_t j = 0; j < items; ++j) {
         if (!body->Read(prop.type, &value, &why)) return Error{where + why};
         if (!indices) continue;
         if (!(value >= 0 && value < static_cast<double>(mesh->vertices_m.size()) && value == std::floor(value))) {

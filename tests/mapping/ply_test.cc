@@ -109,6 +109,10 @@ TEST_CASE("ply: reader errors name where and why") {
   CHECK_THAT(error_of("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
                       "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0 1 0 0 0 1 0 4 0 1 2 0\n"),
              Catch::Contains("only triangles"));
+  // Fuzz finding: an ASCII list length beyond its uchar type (was undefined behaviour).
+  CHECK_THAT(error_of("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                      "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0 1 0 0 0 1 0 3000000000000000000 0\n"),
+             Catch::Contains("does not fit its type"));
   CHECK_THAT(error_of("ply\nformat ascii 1.0\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n3 0 1 2\n"),
              Catch::Contains("before the vertex element"));
 }
