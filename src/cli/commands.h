@@ -88,6 +88,7 @@ struct RenderArgs {
   double fov_deg = 40.0;
   float point_size_px = 1.0f;
   int scale = 1;                       // PGM: pixels per cell
+  bool report = false;                 // input is a run's or map's folder: write its report.md
   bool quiet = false;
 };
 // Exit 0 on success, 1 when the input is bad (unknown camera, empty cloud, ...), 2 on I/O.

@@ -84,9 +84,10 @@ int main(int argc, char** argv) {
 
 #ifdef ADIT_HAVE_RENDER
   RenderArgs render_args;
-  CLI::App* render = app.add_subcommand("render", "draw a PLY cloud or mesh (OSMesa 3-D view, depth-shaded) or a PGM map (CPU raster) to a PNG");
-  render->add_option("INPUT", render_args.input, "a .ply (cloud or mesh) or a P5 .pgm map")->required()->check(CLI::ExistingFile);
-  render->add_option("--out", render_args.out, "the PNG to write")->required();
+  CLI::App* render = app.add_subcommand("render", "draw a PLY cloud or mesh (OSMesa 3-D view, depth-shaded) or a PGM map (CPU raster) to a PNG; or a folder's report.md");
+  render->add_option("INPUT", render_args.input, "a .ply (cloud or mesh), a P5 .pgm map, or with --report a run's or map's folder")->required()->check(CLI::ExistingPath);
+  render->add_option("--out", render_args.out, "the PNG to write");
+  render->add_flag("--report", render_args.report, "INPUT is a folder: write INPUT/report.md from its trace, trajectory, map and PLY files");
   render->add_option("--camera", render_args.camera, "3-D camera from the model's box: iso, top, side, along")->capture_default_str();
   render->add_option("--width", render_args.width_px, "picture width in pixels")->capture_default_str()->check(CLI::Range(16, 8192));
   render->add_option("--height", render_args.height_px, "picture height in pixels")->capture_default_str()->check(CLI::Range(16, 8192));

@@ -2,10 +2,14 @@
 //   INPUT.ply (cloud or mesh)  an OSMesa 3-D view from a named camera (iso, top, side,
 //                              along) or an explicit --eye/--target/--up/--fov
 //   INPUT.pgm (P5 map)         the CPU raster of the occupancy grid, --scale pixels per cell
+//   DIR --report               report.md in a run's or map's folder (render/report.h) from
+//                              what it finds there: trace.jsonl, truth.tum or
+//                              trajectory.tum, map.pgm + map.yaml, every *.ply
 // Progress (what was read, how long each stage took) goes to stderr; the picture to --out.
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <string>
 
 #include "cli/commands.h"
@@ -15,6 +19,7 @@
 #include "render/pgm_reader.h"
 #include "render/ply_reader.h"
 #include "render/png_rgb.h"
+#include "render/report.h"
 #include "render/view_render.h"
 
 namespace adit::cli {
@@ -92,10 +97,26 @@ Outcome<render::RgbImage> RenderPgm(const RenderArgs& args, const std::string& b
   return std::move(picture.value().image);
 }
 
+// The report of a folder from the files it holds.
+int WriteReport(const RenderArgs& args) {
+  render::ReportRequest request = render::FindReportInputs(args.input);
+  request.view_width_px = args.width_px;
+  request.view_height_px = args.height_px;
+  const Clock::time_point start = Clock::now();
+  if (Status s = render::WriteMissionReport(request)) return Fail(s->message, 1);
+  std::printf("adit render: wrote %s/report.md in %.2f s wall\n", args.input.c_str(), SecondsSince(start));
+  return 0;
+}
+
 }  // namespace
 
 int RunRender(const RenderArgs& args) {
   const Clock::time_point start = Clock::now();
+  if (args.report) {
+    if (!std::filesystem::is_directory(args.input)) return Fail(args.input + ": --report needs a folder", 2);
+    return WriteReport(args);
+  }
+  if (args.out.empty()) return Fail("--out FILE.png is required (or --report with a folder)", 2);
   Outcome<std::string> bytes = ReadFile(args.input);
   if (!bytes.ok()) return Fail(bytes.error().message, 2);
   const std::string& b = bytes.value();

@@ -24,3 +24,14 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 target_link_libraries(adit_render
   PUBLIC adit_io adit_terrain adit_plan Eigen3::Eigen
   PRIVATE PNG::PNG PkgConfig::OSMESA)
+
+# Fuzz targets of the readers here (docs/fuzzing.md; fuzz/CMakeLists.txt has no render
+# hook, so they are declared next to the library they fuzz).
+if(ADIT_FUZZ)
+  foreach(name render_ply render_pgm render_trace)
+    add_executable(${name}_fuzz ${PROJECT_SOURCE_DIR}/fuzz/${name}_fuzz.cc)
+    target_include_directories(${name}_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+    target_link_libraries(${name}_fuzz PRIVATE adit_render)
+    target_link_options(${name}_fuzz PRIVATE -fsanitize=fuzzer)
+  endforeach()
+endif()

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
 
 #include "render/chart.h"
 #include "render/map_raster.h"
@@ -200,11 +201,22 @@ std::string BlockedSection(const ReportInputs& in, const std::vector<StampedPose
   }
   md += rows.empty() ? "Never blocked, never turned back.\n\n"
                      : "| t s | change | x m | y m | why |\n|---:|---|---:|---:|---|\n" + rows + "\n";
-  if (!in.trace->events.empty()) {
-    md += "Events:\n\n| t s | event | detail |\n|---:|---|---|\n";
-    for (const TraceEvent& e : in.trace->events) md += "| " + Seconds(e.t_us) + " | " + e.name + " | " + Cell(e.detail) + " |\n";
-    md += "\n";
+  if (in.trace->events.empty()) return md;
+  // Routine events (a plan every sweep) would bury the rare ones: a name seen more than
+  // kEventsListedMax times is counted, not listed.
+  constexpr std::size_t kEventsListedMax = 20;
+  std::map<std::string, std::size_t> counts;
+  for (const TraceEvent& e : in.trace->events) ++counts[e.name];
+  std::string listed, counted;
+  for (const TraceEvent& e : in.trace->events) {
+    if (counts[e.name] <= kEventsListedMax) listed += "| " + Seconds(e.t_us) + " | " + e.name + " | " + Cell(e.detail) + " |\n";
   }
+  for (const auto& [name, n] : counts) {
+    if (n > kEventsListedMax) counted += (counted.empty() ? "" : ", ") + std::to_string(n) + " " + name;
+  }
+  md += "Events:\n\n";
+  if (!listed.empty()) md += "| t s | event | detail |\n|---:|---|---|\n" + listed + "\n";
+  if (!counted.empty()) md += "Not listed, by count: " + counted + " (see the trace).\n\n";
   return md;
 }
 

@@ -69,6 +69,11 @@ struct ReportRequest {
   int view_height_px = 720;
 };
 
+// The request for a folder from the files it holds: trace.jsonl; truth.tum (label "truth")
+// or else trajectory.tum (label "estimate"); map.pgm with map.yaml; every *.ply in it (not
+// in subfolders), sorted. Title: the folder's name. Callers override what they know better.
+ReportRequest FindReportInputs(const std::string& dir);
+
 // Writes report.md (and report_*.png) into request.out_dir. Errors name the file that could
 // not be read or written; a 3-D view OSMesa cannot draw is a sentence in the report instead.
 Status WriteMissionReport(const ReportRequest& request);

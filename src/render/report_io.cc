@@ -77,7 +77,33 @@ Outcome<ReportPicture> ViewOf(const ReportRequest& r, const std::string& ply) {
                                 "drawn by OSMesa: a picture, not a golden file."};
 }
 
+bool Exists(const std::string& dir, const std::string& name) { return fs::is_regular_file(dir + "/" + name); }
+
 }  // namespace
+
+ReportRequest FindReportInputs(const std::string& dir) {
+  ReportRequest request;
+  request.out_dir = dir;
+  const fs::path normal = fs::path(dir).lexically_normal();
+  request.title = normal.filename().empty() ? normal.parent_path().filename().string() : normal.filename().string();
+  if (Exists(dir, "trace.jsonl")) request.trace_file = "trace.jsonl";
+  if (Exists(dir, "truth.tum")) {
+    request.trajectory_file = "truth.tum";
+    request.trajectory_label = "truth";
+  } else if (Exists(dir, "trajectory.tum")) {
+    request.trajectory_file = "trajectory.tum";
+  }
+  if (Exists(dir, "map.pgm")) {
+    request.map_pgm = "map.pgm";
+    if (Exists(dir, "map.yaml")) request.map_yaml = "map.yaml";
+  }
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->is_regular_file(ec) && it->path().extension() == ".ply") request.ply_files.push_back(it->path().filename().string());
+  }
+  std::sort(request.ply_files.begin(), request.ply_files.end());
+  return request;
+}
 
 Outcome<std::vector<ProductFile>> HashFolder(const std::string& dir, const std::vector<std::string>& skip) {
   std::vector<ProductFile> files;

@@ -122,11 +122,38 @@ TEST_CASE("WriteMissionReport writes report.md and hashes every file of the fold
   CHECK(md.find("  report.md\n") == std::string::npos);
   CHECK(md.find("![report_view_cloud.png](report_view_cloud.png)") != std::string::npos);
   CHECK(ReadFile(dir + "/report_gas.png").ok());
+  const ReportRequest found = FindReportInputs(dir);
+  CHECK(found.trace_file == "trace.jsonl");
+  CHECK(found.trajectory_file == "truth.tum");
+  CHECK(found.trajectory_label == "truth");
+  CHECK(found.title == "adit_render_report_test");
+  CHECK(found.ply_files.empty());  // sub/cloud.ply is in a subfolder
+  CHECK(found.map_pgm.empty());
   request.trace_file = "missing.jsonl";
   Status missing = WriteMissionReport(request);
   REQUIRE(missing);
   CHECK(missing->message.find("missing.jsonl") != std::string::npos);
   std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace adit::render
+
+namespace adit::render {
+namespace {
+
+TEST_CASE("routine events are counted, rare ones listed") {
+  std::string trace = kTrace;
+  for (int i = 0; i < 25; ++i) {
+    trace += "{\"t_us\":" + std::to_string(41000000 + i) + ",\"frame\":1,\"type\":\"event\",\"name\":\"plan\",\"detail\":\"path\"}\n";
+  }
+  ReportInputs in;
+  in.title = "events";
+  in.trace = DigestTrace(trace, "t").value();
+  const std::string md = BuildReport(in).value().markdown;
+  CHECK(md.find("| 12.0 | methane_warning |") != std::string::npos);
+  CHECK(md.find("| plan |") == std::string::npos);
+  CHECK(md.find("Not listed, by count: 25 plan") != std::string::npos);
 }
 
 }  // namespace
