@@ -46,7 +46,7 @@
 namespace adit::slam {
 
 struct VerticalFilterParams {
-  bool wall_filter = false;                // drop vertical returns from grazed walls: not shown to help (docs)
+  bool wall_filter = true;                 // drop vertical returns from grazed walls
   double wall_incidence_rad_min = 1.05;    // ~60 deg: below, the crossing slides >= 0.58 x lateral motion
   double wall_margin_m = 0.3;              // drop this far before the crossing (noise, wall roughness)
   double crossing_gap_m_max = 1.0;         // neighbours farther apart straddle a gap, not a wall...

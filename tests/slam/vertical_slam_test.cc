@@ -39,18 +39,26 @@ struct DriveResult {
 };
 
 DriveResult DriveRamp(const sim::World& world, double x_from_m, double x_to_m, double step_m,
-                      double settled_from_m, double settled_to_m, std::uint64_t seed) {
+                      double settled_from_m, double settled_to_m, std::uint64_t seed, double weave_m = 0.0,
+                      bool wall_filter = true) {
   sim::LaserParams laser;
   sim::Rng rng(seed);
   sim::OdometryModel odometry(sim::OdometryParams{}, 4);
-  Pose2 plan{x_from_m, 0.0, 0.0};
+  // A lateral weave of weave_m amplitude and 20 m wavelength (yaw +-atan(2 pi weave_m / 20)).
+  auto plan_at = [&](double x_m) {
+    const double k = 2.0 * 3.14159265358979323846 / 20.0, s = x_m - x_from_m;
+    return Pose2{x_m, weave_m * std::sin(k * s), std::atan(weave_m * k * std::cos(k * s))};
+  };
+  Pose2 plan = plan_at(x_from_m);
   const Pose3 start = vs_testing::TruthPose3(
       sim::VehiclePose3(world, plan, vs_testing::kVehicleLength_m, vs_testing::kVehicleWidth_m));
-  VerticalSlam slam(VerticalSlamParams{}, start);
+  VerticalSlamParams params;
+  params.filters.wall_filter = wall_filter;
+  VerticalSlam slam(params, start);
   DriveResult result;
   Pose2 previous = plan;
   for (std::int64_t k = 0; plan.x_m <= x_to_m; ++k) {
-    plan.x_m = x_from_m + static_cast<double>(k) * step_m;
+    plan = plan_at(x_from_m + static_cast<double>(k) * step_m);
     const vs_testing::Reading r = vs_testing::Sense(world, plan, laser, rng);
     const Odometry odo = odometry.Update(previous, plan, sim::OdometryBias{}, rng);
     previous = plan;
@@ -82,6 +90,22 @@ TEST_CASE("On a simulated 5 % ramp the height and pitch follow the simulator's t
   CHECK(r.pitch_error_max_rad <= 3e-3);            // 6 % of the 50 mrad grade
   CHECK(r.stats.failures == 0);
   CHECK(r.stats.keys >= 60);                       // the key chain really ran (0.5 m keys)
+}
+
+// Weaving up the grade (yaw +-5.4 degrees), the vertical plane grazes the side walls 20-40 m
+// ahead; their crossings slide with every sideways step and turn, and the plane matcher takes
+// them for a face: the height drifts. With the wall-grazing filter it drifts less.
+TEST_CASE("The wall-grazing filter matters when the vehicle weaves up a grade") {
+  vs_testing::RampSpec spec;
+  spec.grade_m = 60.0;
+  const sim::World world = vs_testing::RampWorld(spec);
+  const DriveResult with = DriveRamp(world, -5.0, 60.0, 0.0134, 3.0, 58.0, 7, 0.3, true);
+  const DriveResult without = DriveRamp(world, -5.0, 60.0, 0.0134, 3.0, 58.0, 7, 0.3, false);
+  CHECK(with.stats.wall_filtered_scans > 1000);
+  CHECK(without.stats.wall_filtered_scans == 0);
+  // 1 m/s at 75 Hz, seed 7: -0.011 m with the filter, +0.114 m without.
+  CHECK(std::abs(with.z_error_end_m) < 0.05);
+  CHECK(std::abs(without.z_error_end_m) > 3.0 * std::abs(with.z_error_end_m));
 }
 
 TEST_CASE("On a flat floor, standing still, the pose stays the identity") {
@@ -136,9 +160,7 @@ TEST_CASE("A known pitch and height step between two noise-free scans is recover
 }
 
 // The wall-grazing filter's detection: a vehicle yawed 0.17 rad towards the left wall of a
-// straight 4 m drift; the vertical plane meets that wall ~12 m ahead at ~10 degrees. (That
-// dropping these returns improves the estimate is NOT shown: docs/vertical-slam.md, misses;
-// the filter is off by default.)
+// straight 4 m drift; the vertical plane meets that wall ~12 m ahead at ~10 degrees.
 TEST_CASE("The wall-grazing filter finds the wall the vertical plane grazes") {
   // The crossing itself: found ahead, at a grazing incidence of about 10 degrees.
   const sim::World world = vs_testing::BendWorld(60.0, 0.0, 0.0);
