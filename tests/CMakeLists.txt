@@ -15,7 +15,7 @@ function(adit_add_test name)
   catch_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} TEST_PREFIX "${name}:")
 endfunction()
 
-foreach(layer base io import rosbag slam terrain plan control mission core sim run mapping render cli)
+foreach(layer base io import rosbag slam terrain plan control nav mission core sim run mapping render cli)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/CMakeLists.txt)
     # A layer's tests build only when its library does (rosbag is optional).
     if(NOT layer STREQUAL "cli" AND NOT TARGET adit_${layer})

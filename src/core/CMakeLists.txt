@@ -3,4 +3,4 @@ add_library(adit_core STATIC
   core_params.cc
   odometry_tracker.cc
 )
-target_link_libraries(adit_core PUBLIC adit_base adit_io adit_control adit_mission adit_slam)
+target_link_libraries(adit_core PUBLIC adit_base adit_io adit_control adit_mission adit_nav adit_slam)

@@ -8,6 +8,7 @@
 #include "control/safety_reflex.h"
 #include "control/scan_points.h"
 #include "io/frame_validate.h"
+#include "nav/corridor_direction.h"
 
 namespace adit {
 
@@ -21,7 +22,24 @@ Core::Core(const CoreParams& params, const SensorTable& sensors) : params_(param
       break;
     }
   }
+  for (const SensorInfo& sensor : sensors_.sensors) {
+    if (sensor.kind == SensorKind::kLaserTilt) {
+      tilt_laser_id_ = sensor.id;
+      T_base_tilt_ = sensor.T_base_sensor;
+      nav_available_ = params_.nav.enabled;
+      break;
+    }
+  }
+  if (nav_available_) astar_workspace_ = std::make_unique<plan::AStarWorkspace>();
   if (params_.slam_enabled) slam_ = std::make_unique<slam::Slam2d>(params_.slam);
+}
+
+// Odometry when there is any; otherwise SLAM's estimate (a log without wheel odometry).
+// Only one source ever feeds a mission, so breadcrumbs, plans and the exit use one frame.
+std::optional<Pose2> Core::CurrentPose() const {
+  if (std::optional<Pose2> pose = odometry_.T_odom_base()) return pose;
+  if (slam_ && slam_has_pose_) return slam_->T_map_base();
+  return std::nullopt;
 }
 
 StepOutput Core::Step(const Frame& frame) {
@@ -39,12 +57,16 @@ StepOutput Core::Step(const Frame& frame) {
     Route(frame, &obs, &out);  // 2.
   }
   obs.odometer_m = odometry_.odometer_m();
-  obs.pose = odometry_.T_odom_base();
+  obs.pose = CurrentPose();
+  if (nav_available_ && obs.pose && supervisor_.state == MissionState::kExplore && !path_active_) {
+    obs.path_wanted = path_wanted_;
+  }
 
-  // 3. The supervisor decides the mission state.
-  const SupervisorOutput decision = StepSupervisor(supervisor_, obs, params_.supervisor);
-  out.changes = decision.changes;
+  // 3. The supervisor decides the mission state; after a sweep the planner may block it.
+  SupervisorOutput decision = StepSupervisor(supervisor_, obs, params_.supervisor);
   out.events.insert(out.events.end(), decision.events.begin(), decision.events.end());
+  AfterDecision(obs, &decision, &out);
+  out.changes = decision.changes;
   out.state = supervisor_.state;
 
   // 4-5. The state's behaviour, then the limits and the reflex.
@@ -72,6 +94,10 @@ void Core::Route(const Frame& frame, Observation* obs, StepOutput* out) {
   } else if (const auto* tilt = std::get_if<TiltScan>(&frame.data)) {
     obs->tilt_frame = true;
     obs->tilt_rad = tilt->tilt_rad;
+    // Lines of a sweep: in scan (the state of the last step; the vehicle stands still).
+    if (nav_available_ && tilt->scan.sensor_id == tilt_laser_id_ && supervisor_.state == MissionState::kScan) {
+      if (std::optional<Pose2> pose = CurrentPose()) sweep_.Add(*tilt, T_base_tilt_, *pose);
+    }
   } else if (const auto* gas = std::get_if<GasReading>(&frame.data)) {
     obs->gas = *gas;
   } else if (const auto* op = std::get_if<OperatorCommand>(&frame.data)) {
@@ -82,6 +108,7 @@ void Core::Route(const Frame& frame, Observation* obs, StepOutput* out) {
 void Core::Localise(const LaserScan& scan, StepOutput* out) {
   const std::size_t events_before = slam_->loop_closure_events().size();
   const slam::Slam2dUpdate update = slam_->AddScan(now_us_, scan, T_base_horizontal_);
+  slam_has_pose_ = true;
   out->pose = update.T_map_base;
   if (update.odometry_fallback) out->events.push_back(Event{"slam_fallback", "scan matching failed; pose from the motion guess"});
   const auto& events = slam_->loop_closure_events();
@@ -93,13 +120,71 @@ void Core::Localise(const LaserScan& scan, StepOutput* out) {
   }
 }
 
-Command Core::Behave(MissionState state) {
-  const std::optional<Pose2> pose = odometry_.T_odom_base();
-  if (state == MissionState::kExplore) {
-    if (pose) route_.Observe(*pose, params_.route);
-    if (!last_horizontal_scan_) return Command{};
-    return FollowWidestGap(*last_horizontal_scan_, T_base_horizontal_, params_.vehicle, params_.gap_follower).command;
+void Core::AfterDecision(const Observation& obs, SupervisorOutput* decision, StepOutput* out) {
+  bool sweep_ended = false;
+  for (std::size_t i = 0; i < decision->changes.size(); ++i) {
+    const StateChange& change = decision->changes[i];
+    if (change.to == MissionState::kScan) sweep_.Clear();
+    if (change.to != MissionState::kExplore && path_active_) {
+      path_active_ = false;
+      path_wanted_ = std::string("left explore for ") + MissionStateName(change.to);
+    }
+    const TransitionId id = decision->transition_ids[i];
+    if (id == TransitionId::kT13ScanComplete || id == TransitionId::kT14ScanTimeout) sweep_ended = true;
   }
+  if (nav_available_ && sweep_ended && supervisor_.state == MissionState::kExplore) {
+    PlanAfterSweep(obs, decision, out);
+  }
+}
+
+void Core::PlanAfterSweep(const Observation& obs, SupervisorOutput* decision, StepOutput* out) {
+  const std::optional<Pose2> pose = CurrentPose();
+  if (!pose) return;  // explore falls back on the widest gap
+  const double corridor_yaw_rad =
+      nav::EstimateCorridorYaw(route_.route().breadcrumbs, params_.nav.corridor).value_or(pose->yaw_rad);
+  nav::PlanRequest request;
+  request.sweep = &sweep_.points();
+  request.previous_sweep = have_previous_sweep_ ? &previous_sweep_ : nullptr;
+  request.T_odom_base = *pose;
+  request.corridor_yaw_rad = corridor_yaw_rad;
+  const nav::NavPlan plan = nav::PlanAhead(request, params_.nav, params_.vehicle, astar_workspace_.get());
+  if (!sweep_.points().empty()) {
+    previous_sweep_ = sweep_.points();
+    have_previous_sweep_ = true;
+  }
+  const std::string figures = std::to_string(plan.points) + " points, " + std::to_string(plan.expansions) +
+                              " expansions, goal radius " + Fixed2(plan.goal_radius_m) + " m";
+  if (plan.ok) {
+    path_ = nav::FollowedPath{plan.path, false, 0};
+    path_active_ = true;
+    out->events.push_back(Event{"plan", "path " + Fixed2(plan.length_m) + " m, cost " + Fixed2(plan.cost) + ", " + figures});
+    return;
+  }
+  path_active_ = false;
+  path_wanted_ = plan.why;
+  out->events.push_back(Event{"plan_failed", plan.why + " (" + figures + ")"});
+  BlockOnTerrain(supervisor_, obs, plan.why, decision);
+}
+
+Command Core::Explore() {
+  const std::optional<Pose2> pose = CurrentPose();
+  if (pose) route_.Observe(*pose, params_.route);
+  if (nav_available_ && pose) {
+    if (!path_active_) return Command{};  // stand still: the supervisor asks for a sweep (T12)
+    const nav::PathFollowResult follow = nav::FollowPath(&path_, *pose, params_.vehicle, params_.nav.follower);
+    if (follow.done || follow.lost) {
+      path_active_ = false;
+      path_wanted_ = follow.reason;
+    }
+    return follow.command;
+  }
+  if (!last_horizontal_scan_) return Command{};
+  return FollowWidestGap(*last_horizontal_scan_, T_base_horizontal_, params_.vehicle, params_.gap_follower).command;
+}
+
+Command Core::Behave(MissionState state) {
+  if (state == MissionState::kExplore) return Explore();
+  const std::optional<Pose2> pose = CurrentPose();
   if (state == MissionState::kRetract) {
     if (!pose) return Command{};
     const RouteFollowResult follow =
@@ -115,6 +200,11 @@ Command Core::Limit(const Command& desired, StepOutput* out) {
     const ReflexResult reflex = ApplySafetyReflex(
         command, ScanPointsInBase(*last_horizontal_scan_, T_base_horizontal_), params_.vehicle, params_.reflex);
     if (reflex.fired && !reflex_active_) out->events.push_back(Event{"reflex_stop", reflex.reason});
+    // The path led too close to something: drop it; the next sweep sees it and replans.
+    if (reflex.fired && path_active_) {
+      path_active_ = false;
+      path_wanted_ = "reflex stop on the path: " + reflex.reason;
+    }
     reflex_active_ = reflex.fired;
     command = reflex.command;
   } else {

@@ -7,10 +7,17 @@
 //   2. route it by sensor: odometry -> pose and odometer; horizontal laser -> latest scan;
 //      tilt laser, gas, operator -> the supervisor's observation;
 //   3. the mission supervisor decides the state (mission/supervisor.h);
-//   4. the state's behaviour proposes a command: explore -> widest gap (and the route is
-//      recorded), retract -> reverse along the route, anything else -> stop;
+//   4. the state's behaviour proposes a command: explore -> the planned path (PD follower)
+//      or, without the planner, the widest gap (the route is recorded either way);
+//      retract -> reverse along the route; anything else -> stop;
 //   5. command limits: clamp to the vehicle, then the safety reflex, then the speed ramp;
 //   6. heartbeat telemetry when due.
+// The planner (nav/navigator.h) runs when the sensor table has a tilt laser, nav.enabled is
+// set and a pose exists: tilt lines that arrive in scan build the sweep's cloud (step 2);
+// when a sweep ends (T13, T14) the core plans at once, after step 3 -- a path to follow in
+// explore, or, if no path exists, explore -> blocked (T16) with the planner's reason; T17
+// then drives out. In explore without a path (none yet, done, lost) the core stops and
+// asks for a sweep (Observation::path_wanted -> T12).
 // With slam_enabled, step 2 also feeds odometry and horizontal scans to Slam2d; its pose
 // estimate (T_map_base) and loop closures go into the output. Graph optimisation happens
 // inside that call, at a fixed point of the step, never in the background.
@@ -29,6 +36,10 @@
 #include "core/core_params.h"
 #include "core/odometry_tracker.h"
 #include "mission/supervisor.h"
+#include "nav/navigator.h"
+#include "nav/path_follower.h"
+#include "nav/sweep_cloud.h"
+#include "plan/astar.h"
 #include "slam/slam2d.h"
 
 namespace adit {
@@ -45,7 +56,11 @@ class Core {
  private:
   void Route(const Frame& frame, Observation* obs, StepOutput* out);
   void Localise(const LaserScan& scan, StepOutput* out);
+  std::optional<Pose2> CurrentPose() const;
+  void AfterDecision(const Observation& obs, SupervisorOutput* decision, StepOutput* out);
+  void PlanAfterSweep(const Observation& obs, SupervisorOutput* decision, StepOutput* out);
   Command Behave(MissionState state);
+  Command Explore();
   Command Limit(const Command& desired, StepOutput* out);
 
   CoreParams params_;
@@ -58,6 +73,19 @@ class Core {
   RouteRecorder route_;
   SpeedRamp ramp_;
   std::unique_ptr<slam::Slam2d> slam_;  // only with params.slam_enabled
+  bool slam_has_pose_ = false;          // a scan has reached slam_
+
+  // The planner (nav_available_: a tilt laser and nav.enabled).
+  bool nav_available_ = false;
+  std::uint16_t tilt_laser_id_ = 0;
+  MountPose T_base_tilt_;
+  nav::SweepCloud sweep_;                       // the sweep being taken (scan)
+  std::vector<terrain::Point3> previous_sweep_; // the last finished sweep's points
+  bool have_previous_sweep_ = false;
+  nav::FollowedPath path_;
+  bool path_active_ = false;                    // explore has a path to follow
+  std::string path_wanted_ = "no plan yet";     // why not, when !path_active_
+  std::unique_ptr<plan::AStarWorkspace> astar_workspace_;
   std::optional<LaserScan> last_horizontal_scan_;
   bool reflex_active_ = false;  // to report reflex stops once, not on every step
   TimeUs now_us_ = 0;

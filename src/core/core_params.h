@@ -11,6 +11,7 @@
 #include "control/route_follower.h"
 #include "control/safety_reflex.h"
 #include "mission/mission_params.h"
+#include "nav/navigator.h"
 #include "slam/slam2d.h"
 
 namespace adit {
@@ -21,6 +22,7 @@ struct CoreParams {
   ReflexParams reflex;
   GapFollowerParams gap_follower;
   RouteParams route;
+  nav::NavigatorParams nav;
   CommandLimitsParams limits;
   // 2-D SLAM inside Step. Off by default for now: control still steers by odometry, and
   // matching every scan costs ~0.2 ms, which the closed-loop speed goals cannot yet afford
@@ -34,8 +36,9 @@ struct CoreParams {
     v.Group("vehicle", vehicle, "the vehicle's shape and limits (Groundhog defaults)");
     v.Group("supervisor", supervisor, "mission supervisor: gas, watchdogs, budget, scans (docs/state-chart.md)");
     v.Group("reflex", reflex, "safety reflex: the stopping envelope's margins");
-    v.Group("gap_follower", gap_follower, "explore behaviour until the planner lands: widest free gap");
-    v.Group("route", route, "retract behaviour until the planner lands: reverse along the breadcrumbs");
+    v.Group("gap_follower", gap_follower, "explore without the planner (no tilt laser, no pose, nav off): widest free gap");
+    v.Group("route", route, "retract behaviour: reverse along the breadcrumbs of the way in");
+    v.Group("nav", nav, "explore with the planner: sweep -> terrain -> C-space -> A* -> PD follower (docs/navigation.md)");
     v.Group("limits", limits, "command limits applied last: speed ramp");
     v.Group("slam", slam, "2-D SLAM: scan matching, local maps, pose graph, loop closure (docs/slam2d.md)");
   }

@@ -27,11 +27,13 @@ enum class TransitionId : std::uint8_t {
   kT13ScanComplete = 13,    // scan -> explore: tilt sweep complete
   kT14ScanTimeout = 14,     // scan -> explore: scan_timeout_us spent
   kT15Exit = 15,            // retract -> exited: back within exit_radius_m of the start
+  kT16NoPathAhead = 16,     // explore -> blocked: the plan after a sweep failed (core's navigator)
+  kT17DriveOut = 17,        // blocked -> retract: blocked by the terrain ahead, laser working
 };
 
-constexpr int kTransitionCount = 15;
+constexpr int kTransitionCount = 17;
 
-// "T1" ... "T15", as used in the doc and the test names.
+// "T1" ... "T17", as used in the doc and the test names.
 const char* TransitionIdName(TransitionId id);
 
 // True when the chart has a transition from `from` to `to` (from != to).

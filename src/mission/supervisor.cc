@@ -39,6 +39,7 @@ void ChangeTo(Step& st, S to, TransitionId id, std::string reason) {
     st.s.resume_state = from;
     st.s.laser_frames_in_row = 0;
   }
+  if (from == S::kBlocked) st.s.blocked_by_terrain = false;
   if (to == S::kScan) {
     st.s.scan_start_us = st.obs.time_us;
     st.s.tilt_frames = 0;
@@ -208,7 +209,7 @@ void CheckLaser(Step& st) {
     if (SilentFor(st, st.s.laser_us) > st.p.laser_timeout_us) {
       ChangeTo(st, S::kBlocked, TransitionId::kT9LaserTimeout, LaserSilence(st));
     }
-  } else if (state == S::kBlocked && st.obs.horizontal_laser_frame &&
+  } else if (state == S::kBlocked && !st.s.blocked_by_terrain && st.obs.horizontal_laser_frame &&
              st.s.laser_frames_in_row >= st.p.laser_resume_frames) {
     ChangeTo(st, st.s.resume_state, TransitionId::kT10LaserBack,
              "horizontal laser back: " + std::to_string(st.s.laser_frames_in_row) +
@@ -233,6 +234,8 @@ void CheckScan(Step& st) {
       ChangeTo(st, S::kScan, TransitionId::kT12ScanDue,
                "driven " + Fixed2(since_scan_m) + " m since the last scan >= " +
                    Fixed2(st.p.scan_interval_m) + " m");
+    } else if (!st.obs.path_wanted.empty()) {
+      ChangeTo(st, S::kScan, TransitionId::kT12ScanDue, "no path ahead: " + st.obs.path_wanted);
     }
     return;
   }
@@ -265,7 +268,29 @@ void CheckExit(Step& st) {
   }
 }
 
+// T17: out of a terrain block once the horizontal laser speaks (the reflex needs it).
+void CheckDriveOut(Step& st) {
+  if (st.s.state != S::kBlocked || !st.s.blocked_by_terrain) return;
+  const TimeUs silent_us = SilentFor(st, st.s.laser_us);
+  if (st.s.laser_us && silent_us <= st.p.laser_timeout_us) {
+    ChangeTo(st, S::kRetract, TransitionId::kT17DriveOut,
+             "blocked by the terrain ahead: drive out (horizontal laser frame " + Seconds2(silent_us) + " s ago)");
+  }
+}
+
 }  // namespace
+
+bool BlockOnTerrain(SupervisorState& state, const Observation& obs, const std::string& why,
+                    SupervisorOutput* out) {
+  if (state.state != S::kExplore) return false;
+  SupervisorParams unused;  // ChangeTo reads no params
+  Step st{state, obs, unused, *out};
+  ChangeTo(st, S::kBlocked, TransitionId::kT16NoPathAhead, "no path ahead: " + why);
+  state.resume_state = S::kRetract;
+  state.blocked_by_terrain = true;
+  out->tilt_scan_request = false;
+  return true;
+}
 
 SupervisorOutput StepSupervisor(SupervisorState& state, const Observation& obs,
                                 const SupervisorParams& params) {
@@ -281,6 +306,7 @@ SupervisorOutput StepSupervisor(SupervisorState& state, const Observation& obs,
   CheckLaser(st);                 // 6. T9, T10
   CheckScan(st);                  // 7. T12, T13, T14
   CheckExit(st);                  // 8. T15
+  CheckDriveOut(st);              // 9. T17
   out.tilt_scan_request = state.state == S::kScan;
   ADIT_CHECK(out.changes.size() == out.transition_ids.size());
   return out;

@@ -13,8 +13,12 @@
 //   4. methane: T3 abort at ch4_abort_pct, T4 retract at ch4_retract_pct.
 //   5. T5 gas watchdog, T6 time budget, T7 distance budget.
 //   6. T9 laser watchdog, T10 laser back.
-//   7. scans: T12 scan due, T13 sweep complete, T14 scan timeout.
+//   7. scans: T12 scan due (distance, or the explore behaviour has no path), T13 sweep
+//      complete, T14 scan timeout.
 //   8. T15 exit.
+//   9. T17 drive out: blocked by the terrain ahead (T16) and the laser working -> retract.
+// T16 (explore -> blocked, no path ahead) is not a rule of the step: the core plans after a
+// sweep ends (T13, T14) and reports a failed plan with BlockOnTerrain, in the same step.
 // A step may make several changes (blocked -T10-> retract -T15-> exited); they are listed
 // in order, each is allowed by IsAllowedTransition, and each starts where the last ended.
 // Rules that would move the vehicle while it is blocked (T4-T8) change the resume state to
@@ -47,6 +51,9 @@ struct Observation {
   bool horizontal_laser_frame = false;  // a scan of the horizontal laser arrived this step
   bool tilt_frame = false;              // a scan of the tilting laser arrived this step,
   double tilt_rad = 0.0;                // ...at this tilt (TiltScan::tilt_rad)
+  // Set by the core while exploring with the planner and no path to follow (none yet, done,
+  // lost): why. Non-empty makes T12 ask for a sweep now, whatever the distance.
+  std::string path_wanted;
   double odometer_m = 0.0;        // path length driven, summed from odometry; never decreases
   std::optional<Pose2> pose;      // latest T_x_base, x one fixed frame (odom or map); nullopt
                                   // until the core has one. Only distances from it are used.
@@ -56,6 +63,7 @@ struct Observation {
 struct SupervisorState {
   MissionState state = MissionState::kIdle;
   MissionState resume_state = MissionState::kExplore;  // where blocked returns to (T10, T11)
+  bool blocked_by_terrain = false;   // blocked by T16: only T17 (drive out), T11 or T2/T3 leave it
 
   TimeUs start_us = 0;               // time of T1
   double start_odometer_m = 0.0;     // odometer at T1: the distance budget counts from here
@@ -89,5 +97,11 @@ struct SupervisorOutput {
 // Advances `state` by one observation. `params` must be valid (ADIT_CHECK).
 SupervisorOutput StepSupervisor(SupervisorState& state, const Observation& obs,
                                 const SupervisorParams& params);
+
+// T16: the plan after a sweep failed; explore -> blocked with `why`, and the block resumes
+// into retract (T17 drives out once the laser works). Appends to `out` (the output of this
+// step's StepSupervisor). Outside explore it does nothing and returns false.
+bool BlockOnTerrain(SupervisorState& state, const Observation& obs, const std::string& why,
+                    SupervisorOutput* out);
 
 }  // namespace adit

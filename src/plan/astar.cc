@@ -69,7 +69,7 @@ void NewSearch(std::size_t states, AStarWorkspace* ws) {
 
 // Steps 2-4: one A* search to the disc of radius_m around goal.
 Search RunSearch(const Lattice& lattice, std::uint32_t start, const Point2& goal, double radius_m,
-                 const AStarParams& params, AStarWorkspace* ws) {
+                 const std::vector<bool>& goal_heading, const AStarParams& params, AStarWorkspace* ws) {
   const CSpace& cs = *lattice.cspace;
   NewSearch(static_cast<std::size_t>(cs.headings) * cs.width * cs.height, ws);
   const std::uint32_t seen = 2 * ws->generation;
@@ -98,7 +98,7 @@ Search RunSearch(const Lattice& lattice, std::uint32_t start, const Point2& goal
     ws->open.pop_back();
     if (slots[top.index].stamp == closed) continue;  // a stale entry (lazy deletion)
     lattice.Decode(top.index, &ix, &iy, &k);
-    if (distance(ix, iy) <= radius_m) {
+    if (distance(ix, iy) <= radius_m && goal_heading[static_cast<std::size_t>(k)]) {
       search.found = true;
       search.cost = slots[top.index].g;
       search.path = TracePath(slots, start, top.index);
@@ -167,6 +167,9 @@ bool AStarParams::IsValid(std::string* why) const {
     return fail("astar.goal_radius_m_max must be in [goal_radius_m, 100]");
   }
   if (!(cost_ratio_max >= 1 && cost_ratio_max <= 1000)) return fail("astar.cost_ratio_max must be in [1, 1000]");
+  if (!(goal_heading_tolerance_rad >= 0 && goal_heading_tolerance_rad <= kPi)) {
+    return fail("astar.goal_heading_tolerance_rad must be in [0, pi]");
+  }
   return true;
 }
 
@@ -200,7 +203,7 @@ std::vector<LatticeMove> LatticeMoves(std::int64_t heading, std::int64_t heading
 }
 
 PlanResult PlanPath(const CSpace& cspace, const Pose2& T_map_start, const Point2& goal_map, const AStarParams& params,
-                    AStarWorkspace* workspace) {
+                    AStarWorkspace* workspace, double goal_yaw_rad) {
   AStarWorkspace local;
   if (workspace == nullptr) workspace = &local;
   PlanResult result;
@@ -230,6 +233,15 @@ PlanResult PlanPath(const CSpace& cspace, const Pose2& T_map_start, const Point2
                 "plan: the start footprint covers an unknown or untraversable cell");
   }
   const std::uint32_t start = lattice.Index(sx, sy, sk);
+  // Step 3's heading test per heading (pi: all pass, without trigonometry on the yaw).
+  std::vector<bool> goal_heading(static_cast<std::size_t>(cspace.headings), true);
+  if (params.goal_heading_tolerance_rad < kPi) {
+    for (std::int64_t k = 0; k < cspace.headings; ++k) {
+      const double yaw = 2.0 * kPi * static_cast<double>(k) / static_cast<double>(cspace.headings);
+      goal_heading[static_cast<std::size_t>(k)] =
+          std::abs(WrapAngle(yaw - goal_yaw_rad)) <= params.goal_heading_tolerance_rad + 1e-12;
+    }
+  }
   const double threshold = params.cost_ratio_max *
       std::max(params.step_m, std::hypot(goal_map.x_m - T_map_start.x_m, goal_map.y_m - T_map_start.y_m));
   bool any_budget_spent = false;
@@ -240,7 +252,7 @@ PlanResult PlanPath(const CSpace& cspace, const Pose2& T_map_start, const Point2
   for (std::int64_t step = 0;; ++step) {
     const double radius_m = params.goal_radius_m + static_cast<double>(step) * params.goal_growth_m;
     if (radius_m > params.goal_radius_m_max + 1e-9) break;
-    Search search = RunSearch(lattice, start, goal_map, radius_m, params, workspace);
+    Search search = RunSearch(lattice, start, goal_map, radius_m, goal_heading, params, workspace);
     result.expansions += search.expansions;
     ++result.searches;
     any_budget_spent = any_budget_spent || search.budget_spent;

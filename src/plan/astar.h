@@ -9,7 +9,10 @@
 //   2. A move is allowed when its end state is not in collision (C-space finite); its cost is
 //      length_m * (1 + cost_weight * cost / cost_norm). Only end states are checked: a move
 //      (0.3 m) is far shorter than the footprint (2 m), so consecutive footprints overlap.
-//   3. Goal: any heading at a cell whose centre is within goal_radius_m of the goal point.
+//   3. Goal: a cell whose centre is within goal_radius_m of the goal point, at a heading
+//      within goal_heading_tolerance_rad of the goal yaw (pi, the default: any heading;
+//      explore asks for the corridor's direction, so a plan cannot end by turning the
+//      vehicle sideways just to fit its centre into the goal disc before an obstacle).
 //      Heuristic h = max(0, |centre - goal| - goal_radius_m): admissible and consistent,
 //      since every move costs at least its length and its length is the straight distance
 //      between its cells (the triangle inequality does the rest).
@@ -36,6 +39,7 @@ struct AStarParams {
   double goal_growth_m = 0.5;           // step 5
   double goal_radius_m_max = 3.0;       // step 5: beyond this the corridor is called unnavigable
   double cost_ratio_max = 3.0;          // step 5: a path may cost this many times the straight distance
+  double goal_heading_tolerance_rad = 3.14159265358979323846;  // step 3: pi accepts any heading
 
   template <class V>
   void VisitFields(V& v) {
@@ -46,6 +50,7 @@ struct AStarParams {
     v.Field("goal_growth_m", goal_growth_m, "m", "goal radius growth after a failed search");
     v.Field("goal_radius_m_max", goal_radius_m_max, "m", "largest goal radius tried");
     v.Field("cost_ratio_max", cost_ratio_max, "", "acceptable path cost over the straight distance");
+    v.Field("goal_heading_tolerance_rad", goal_heading_tolerance_rad, "rad", "goal states' heading within this of the goal yaw (pi: any)");
   }
   bool IsValid(std::string* why) const;
 };
@@ -117,7 +122,8 @@ struct AStarWorkspace {
 
 // Steps 1-5 from T_map_start (its nearest cell and heading) to the region around goal_map.
 // `workspace` may be null (a fresh one is used).
+// goal_yaw_rad matters only when params.goal_heading_tolerance_rad < pi.
 PlanResult PlanPath(const CSpace& cspace, const Pose2& T_map_start, const Point2& goal_map, const AStarParams& params,
-                    AStarWorkspace* workspace = nullptr);
+                    AStarWorkspace* workspace = nullptr, double goal_yaw_rad = 0.0);
 
 }  // namespace adit::plan

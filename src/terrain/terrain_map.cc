@@ -73,6 +73,18 @@ void FillCell(int ix, int iy, const Bins& bins, const std::vector<double>& cell_
   cell.cost = static_cast<std::int32_t>(std::lround(fraction * static_cast<double>(params.cost_max)));
 }
 
+// Step 6: an empty cell with at least `neighbours_min` (> 0) measured 8-neighbours.
+bool FillsGap(const Grid2<TerrainCell>& grid, int ix, int iy, std::int64_t neighbours_min) {
+  if (neighbours_min <= 0) return false;
+  std::int64_t measured = 0;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      if ((dx != 0 || dy != 0) && grid.Contains(ix + dx, iy + dy) && grid.At(ix + dx, iy + dy).points > 0) ++measured;
+    }
+  }
+  return measured >= neighbours_min;
+}
+
 Status CheckSweep(const std::vector<Point3>& points) {
   if (points.empty()) return Error{"terrain map: the sweep has no points"};
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -102,6 +114,7 @@ bool TerrainParams::IsValid(std::string* why) const {
   if (!(height_margin_m >= 0 && height_margin_m <= 5)) return fail("terrain.height_margin_m must be in [0, 5]");
   if (!(step_m_max > 0 && step_m_max <= 5)) return fail("terrain.step_m_max must be in (0, 5]");
   if (!(cost_max >= 1 && cost_max <= 1000)) return fail("terrain.cost_max must be in [1, 1000]");
+  if (!(fill_neighbours_min >= 0 && fill_neighbours_min <= 8)) return fail("terrain.fill_neighbours_min must be in [0, 8]");
   return true;
 }
 
@@ -124,10 +137,13 @@ Outcome<TerrainMap> BuildTerrainMap(const std::vector<Point3>& points_map, const
     for (std::int64_t k = bins.begin[c]; k < bins.begin[c + 1]; ++k) cell_z_min[c] = std::min(cell_z_min[c], bins.z_m[k]);
     map.cells[c].points = static_cast<std::int32_t>(bins.begin[c + 1] - bins.begin[c]);
   }
-  // Steps 3-5, cell by cell; a cell without points of its own stays unknown.
+  // Steps 3-5, cell by cell; a cell without points of its own stays unknown unless step 6
+  // fills it (it reads only the points counts, so the order of cells does not matter).
   for (int iy = 0; iy < height; ++iy) {
     for (int ix = 0; ix < width; ++ix) {
-      if (map.cells.At(ix, iy).points > 0) FillCell(ix, iy, bins, cell_z_min, params, vehicle, &map.cells);
+      if (map.cells.At(ix, iy).points > 0 || (params.region_radius_cells > 0 && FillsGap(map.cells, ix, iy, params.fill_neighbours_min))) {
+        FillCell(ix, iy, bins, cell_z_min, params, vehicle, &map.cells);
+      }
       switch (map.cells.At(ix, iy).state) {
         case CellState::kUnknown: ++map.cells_unknown; break;
         case CellState::kTraversable: ++map.cells_traversable; break;

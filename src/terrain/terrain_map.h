@@ -14,6 +14,13 @@
 //      height_margin_m (a low roof or a hanging beam); unknown when it has no points of its
 //      own -- never free; otherwise traversable with cost round(cost_max * ruggedness /
 //      step_m_max).
+//   6. Gaps between scan lines: an unknown cell with at least fill_neighbours_min of its 8
+//      neighbours measured gets steps 4-5 from its region (which holds their points). Far
+//      from the laser the tilt lines land more than a cell apart on the floor (0.25 m at
+//      6 m for the default sweep), leaving stripes one or two cells wide with no points;
+//      every footprint would touch one, and nothing could be planned beyond 4 m. The inside
+//      of a real unseen area (a pool that returns nothing, a shadow) has no measured
+//      neighbours and stays unknown; only its rim cells are filled, from the rim.
 #pragma once
 
 #include <cstdint>
@@ -45,6 +52,7 @@ struct TerrainParams {
   double step_m_max = 0.2;           // highest step the wheels climb (Groundhog's ~0.35 m wheels)
   std::int64_t cost_max = 100;       // cost of a cell at ruggedness step_m_max (step 5)
   std::int64_t cells_max = 4'000'000;  // bounds the grid (2000 x 2000)
+  std::int64_t fill_neighbours_min = 3;  // step 6: the cells of a 2-cell stripe have 3; 0 turns it off
 
   template <class V>
   void VisitFields(V& v) {
@@ -58,6 +66,7 @@ struct TerrainParams {
     v.Field("step_m_max", step_m_max, "m", "largest ruggedness the wheels climb");
     v.Field("cost_max", cost_max, "", "cost of a cell at ruggedness step_m_max");
     v.Field("cells_max", cells_max, "", "largest grid built, in cells");
+    v.Field("fill_neighbours_min", fill_neighbours_min, "", "an empty cell with this many measured neighbours is measured by its region (0: off)");
   }
   bool IsValid(std::string* why) const;
 };
@@ -66,7 +75,7 @@ enum class CellState : std::uint8_t { kUnknown, kTraversable, kUntraversable };
 
 struct TerrainCell {
   CellState state = CellState::kUnknown;
-  std::int32_t points = 0;     // points in the cell itself (not its region)
+  std::int32_t points = 0;     // points in the cell itself (not its region); 0 and known: filled (step 6)
   std::int32_t cost = 0;       // [0, cost_max] when traversable, else 0
   double z_low_m = 0.0;        // region minimum (step 4)
   double z_high_m = 0.0;       // region maximum below the roof cut (step 4)

@@ -2,7 +2,7 @@
 // hand-written matrix of docs/state-chart.md, and an exhaustive search showing that every
 // sequence of up to five operator/sensor events makes only changes the chart lists, with
 // the transition id that belongs to that (from, to) pair -- and that the search reaches
-// every one of T1..T15, so the check is not vacuous.
+// every one of T1..T17, so the check is not vacuous.
 #include <catch2/catch.hpp>
 
 #include <array>
@@ -30,9 +30,9 @@ TEST_CASE("IsAllowedTransition matches the chart's matrix") {
   const int kMatrix[7][7] = {
       // idle expl scan blkd retr exit abrt
       {0, 1, 0, 0, 0, 0, 1},  // idle:    T1, T2/T3
-      {0, 0, 1, 1, 1, 0, 1},  // explore: T12, T9, T4-T8, T2/T3
+      {0, 0, 1, 1, 1, 0, 1},  // explore: T12, T9/T16, T4-T8, T2/T3
       {0, 1, 0, 1, 1, 0, 1},  // scan:    T13/T14, T9, T4-T8, T2/T3
-      {0, 1, 1, 0, 1, 0, 1},  // blocked: T10/T11 (to the resume state), T2/T3
+      {0, 1, 1, 0, 1, 0, 1},  // blocked: T10/T11 (to the resume state), T17, T2/T3
       {0, 0, 0, 1, 0, 1, 1},  // retract: T9, T15, T2/T3
       {0, 0, 0, 0, 0, 0, 0},  // exited:  terminal
       {0, 0, 0, 0, 0, 0, 0},  // aborted: terminal
@@ -53,7 +53,7 @@ TEST_CASE("Only explore and retract allow motion; exited and aborted are termina
   }
 }
 
-TEST_CASE("Transition ids are spelled T1..T15") {
+TEST_CASE("Transition ids are spelled T1..T17") {
   for (int i = 1; i <= kTransitionCount; ++i) {
     CHECK(TransitionIdName(static_cast<T>(i)) == "T" + std::to_string(i));
   }
@@ -80,6 +80,8 @@ bool PairBelongsTo(T id, S from, S to) {
     case T::kT13ScanComplete:
     case T::kT14ScanTimeout: return from == S::kScan && to == S::kExplore;
     case T::kT15Exit: return from == S::kRetract && to == S::kExited;
+    case T::kT16NoPathAhead: return from == S::kExplore && to == S::kBlocked;
+    case T::kT17DriveOut: return from == S::kBlocked && to == S::kRetract;
   }
   return false;
 }
@@ -109,6 +111,8 @@ std::vector<Action> Alphabet() {
         h.Tilt(h.params().tilt_rad_max);
       },
       [](Harness& h) { h.Alive(10'000'000); },  // time passes, sensors healthy
+      [](Harness& h) { h.PlanFails("no goal reachable"); },  // T16 (in explore)
+      [](Harness& h) { h.WantPath("path end reached"); },    // T12 without the distance
   };
 }
 

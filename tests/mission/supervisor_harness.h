@@ -55,6 +55,30 @@ class Harness {
       o.horizontal_laser_frame = true;
     });
   }
+  // An alive step in which the core's plan after a sweep fails (BlockOnTerrain, T16), as
+  // the core calls it: after the step's StepSupervisor, on the same observation.
+  SupervisorOutput PlanFails(const std::string& why, TimeUs dt_us = 1000) {
+    now_us_ += dt_us;
+    Observation obs;
+    obs.time_us = now_us_;
+    obs.odometer_m = odometer_m_;
+    obs.pose = pose_;
+    obs.horizontal_laser_frame = true;
+    obs.gas = GasReading{0, 0.1, 20.9, 0};
+    const MissionState before = state_.state;
+    SupervisorOutput out = StepSupervisor(state_, obs, params_);
+    BlockOnTerrain(state_, obs, why, &out);
+    if (record_) records_.push_back(StepRecord{before, out, state_.state});
+    return out;
+  }
+  // An alive step in which the explore behaviour has no path (Observation::path_wanted).
+  SupervisorOutput WantPath(const std::string& why, TimeUs dt_us = 1000) {
+    return Step(dt_us, [why](Observation& o) {
+      o.horizontal_laser_frame = true;
+      o.gas = GasReading{0, 0.1, 20.9, 0};
+      o.path_wanted = why;
+    });
+  }
   // Laser and a clean gas reading together: time passes, no watchdog fires.
   SupervisorOutput Alive(TimeUs dt_us) {
     return Step(dt_us, [](Observation& o) {

@@ -241,3 +241,62 @@ TEST_CASE("Same observations, same output: the supervisor has no hidden state") 
 
 }  // namespace
 }  // namespace adit
+
+namespace adit {
+namespace {
+
+using S = MissionState;
+using T = TransitionId;
+
+TEST_CASE("T12 without the distance: explore with no path asks for a sweep at once") {
+  Harness h;
+  h.Start();
+  const SupervisorOutput out = h.WantPath("path end reached, 0.30 m from it");
+  REQUIRE(out.changes.size() == 1);
+  CHECK(out.changes[0].to == S::kScan);
+  CHECK(out.transition_ids[0] == T::kT12ScanDue);
+  CHECK(out.changes[0].reason == "no path ahead: path end reached, 0.30 m from it");
+  CHECK(out.tilt_scan_request);
+  // In scan the wish changes nothing.
+  CHECK(h.WantPath("still none").changes.empty());
+}
+
+TEST_CASE("T16 no path ahead, then T17 drive out: explore -> blocked -> retract") {
+  Harness h;
+  h.Start();
+  h.Drive(4.0);  // beyond exit_radius_m, or the retract would exit at once (T15)
+  const SupervisorOutput blocked = h.PlanFails("no_goal_reachable: the corridor is unnavigable");
+  REQUIRE(blocked.changes.size() == 1);
+  CHECK(blocked.transition_ids[0] == T::kT16NoPathAhead);
+  CHECK(blocked.changes[0].from == S::kExplore);
+  CHECK(blocked.changes[0].to == S::kBlocked);
+  CHECK(blocked.changes[0].reason == "no path ahead: no_goal_reachable: the corridor is unnavigable");
+  CHECK_FALSE(blocked.tilt_scan_request);
+  CHECK(h.state().blocked_by_terrain);
+  // The next step with the laser working drives out -- not T10 back to explore.
+  const SupervisorOutput out = h.Alive(100'000);
+  REQUIRE(out.changes.size() == 1);
+  CHECK(out.transition_ids[0] == T::kT17DriveOut);
+  CHECK(out.changes[0].to == S::kRetract);
+  CHECK_FALSE(h.state().blocked_by_terrain);
+}
+
+TEST_CASE("T17 guard: a terrain block with a silent laser waits; BlockOnTerrain outside explore does nothing") {
+  Harness h;
+  h.Start();
+  h.Drive(4.0);
+  h.PlanFails("no path");
+  // Laser silent past its timeout: no drive out (the reflex needs the laser).
+  CHECK(h.Tick(h.params().laser_timeout_us + 1).changes.empty());
+  CHECK(h.mission_state() == S::kBlocked);
+  // Laser back: now it drives out, and T10 never takes it back to explore.
+  const SupervisorOutput out = h.Alive(100'000);
+  REQUIRE(out.changes.size() == 1);
+  CHECK(out.transition_ids[0] == T::kT17DriveOut);
+  // In retract a failed plan is not a T16.
+  CHECK(h.PlanFails("no path").changes.empty());
+  CHECK(h.mission_state() == S::kRetract);
+}
+
+}  // namespace
+}  // namespace adit

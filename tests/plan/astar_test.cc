@@ -232,7 +232,7 @@ TEST_CASE("plan params: defaults are valid, every field is described, bad values
   std::string why;
   CHECK(params.IsValid(&why));
   const ParamGroup group = DescribeParams(params, "astar");
-  CHECK(group.fields.size() == 7);
+  CHECK(group.fields.size() == 8);
   FootprintParams footprint;
   CHECK(DescribeParams(footprint, "footprint").fields.size() == 4);
   params.goal_radius_m_max = 0.1;  // below goal_radius_m

@@ -111,9 +111,11 @@ TEST_CASE("a beam 0.8 m above the floor blocks a 1 m tall vehicle; a 2.5 m roof 
 }
 
 TEST_CASE("a cell without points is unknown and blocked in the cost grid, never free") {
+  TerrainParams no_fill = SmallMap();
+  no_fill.fill_neighbours_min = 0;
   const TerrainMap map = Build(Sample([](double x, double y) {
     return (x >= 1.0 && x < 1.1 && y >= 1.0 && y < 1.1) ? std::nan("") : 0.0;
-  }));
+  }), no_fill);
   CHECK(map.cells.At(10, 10).state == CellState::kUnknown);
   CHECK(map.cells.At(10, 10).points == 0);
   CHECK(map.cells_unknown == 1);
@@ -121,6 +123,27 @@ TEST_CASE("a cell without points is unknown and blocked in the cost grid, never 
   const Grid2<std::int32_t> cost = CostGrid(map);
   CHECK(cost.At(10, 10) == kCostBlocked);
   CHECK(cost.At(11, 10) == 0);
+}
+
+TEST_CASE("step 6: a gap between scan lines is measured by its region; the inside of an unseen area is not") {
+  // A stripe two cells wide with no points (x in [1.0, 1.2)), as between far tilt lines,
+  // and a 5 x 5-cell unseen pool (x, y in [3.0, 3.5)).
+  const auto surface = [](double x, double y) {
+    if (x >= 1.0 && x < 1.2) return std::nan("");
+    if (x >= 3.0 && x < 3.5 && y >= 1.0 && y < 1.5) return std::nan("");
+    return 0.0;
+  };
+  const TerrainMap map = Build(Sample(surface));
+  CHECK(map.cells.At(10, 5).points == 0);
+  CHECK(map.cells.At(10, 5).state == CellState::kTraversable);
+  CHECK(map.cells.At(11, 5).state == CellState::kTraversable);
+  CHECK(map.cells.At(32, 12).state == CellState::kUnknown);  // the pool's centre
+  CHECK(map.cells.At(31, 12).state == CellState::kUnknown);  // one cell in from the rim
+  CHECK(map.cells.At(30, 12).state == CellState::kTraversable);  // its rim, from the rim's points
+  // Off, the stripe is unknown.
+  TerrainParams no_fill = SmallMap();
+  no_fill.fill_neighbours_min = 0;
+  CHECK(Build(Sample(surface), no_fill).cells.At(10, 5).state == CellState::kUnknown);
 }
 
 TEST_CASE("degenerate sweeps fail with a reason") {
@@ -168,7 +191,7 @@ TEST_CASE("terrain params: defaults are valid, every field is described, bad val
   TerrainParams params;
   std::string why;
   CHECK(params.IsValid(&why));
-  CHECK(DescribeParams(params, "terrain").fields.size() == 10);
+  CHECK(DescribeParams(params, "terrain").fields.size() == 11);
   params.step_m_max = 0.0;
   CHECK_FALSE(params.IsValid(&why));
   CHECK(why.find("step_m_max") != std::string::npos);

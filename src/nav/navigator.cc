@@ -1,0 +1,157 @@
+#include "nav/navigator.h"
+
+#include <cmath>
+
+#include "base/reason_text.h"
+#include "plan/cspace.h"
+
+namespace adit::nav {
+namespace {
+
+// True when cell centre (x, y) lies in the rectangle ahead_m_min..ahead_m_max along the
+// vehicle's x and within half_width_m of its centre line.
+bool InBox(const Pose2& T_odom_base, double x_m, double y_m, double ahead_m_min, double ahead_m_max,
+           double half_width_m) {
+  const double dx = x_m - T_odom_base.x_m, dy = y_m - T_odom_base.y_m;
+  const double c = std::cos(T_odom_base.yaw_rad), s = std::sin(T_odom_base.yaw_rad);
+  const double along = c * dx + s * dy, across = -s * dx + c * dy;
+  return along >= ahead_m_min && along <= ahead_m_max && std::abs(across) <= half_width_m;
+}
+
+// Step 2: unknown cells the vehicle stands on. On the first sweep also the blind band and
+// the stand-off behind (nothing earlier saw them), over the planned (longer) footprint.
+void MarkKnownUnderVehicle(const Pose2& T_odom_base, bool first_sweep, const NavigatorParams& params,
+                           const VehicleParams& real_vehicle, const VehicleParams& planned_vehicle,
+                           terrain::TerrainMap* map) {
+  // One cell of margin: A* starts at the centre of the vehicle's cell and the nearest of the
+  // kernel headings, so its start footprint may reach a cell beyond the exact outline.
+  const double margin_m = map->cells.cell_m();
+  const VehicleParams& vehicle = first_sweep ? planned_vehicle : real_vehicle;
+  const double half_length_m = 0.5 * vehicle.length_m + margin_m, half_width_m = 0.5 * vehicle.width_m + margin_m;
+  const double ahead_m_max = first_sweep ? half_length_m + params.first_sweep_blind_m : half_length_m;
+  const double reach_m = std::hypot(ahead_m_max, half_width_m);
+  terrain::Grid2<terrain::TerrainCell>& cells = map->cells;
+  int ix0 = 0, iy0 = 0, ix1 = 0, iy1 = 0;
+  // Clamp the search window to the grid (the vehicle is at its centre, so it is inside).
+  cells.CellOf(T_odom_base.x_m - reach_m, T_odom_base.y_m - reach_m, &ix0, &iy0);
+  cells.CellOf(T_odom_base.x_m + reach_m, T_odom_base.y_m + reach_m, &ix1, &iy1);
+  for (int iy = iy0; iy <= iy1; ++iy) {
+    for (int ix = ix0; ix <= ix1; ++ix) {
+      terrain::TerrainCell& cell = cells.At(ix, iy);
+      if (cell.state != terrain::CellState::kUnknown) continue;
+      if (!InBox(T_odom_base, cells.CenterX(ix), cells.CenterY(iy), -half_length_m, ahead_m_max, half_width_m)) continue;
+      cell.state = terrain::CellState::kTraversable;
+      cell.cost = 0;
+      --map->cells_unknown;
+      ++map->cells_traversable;
+    }
+  }
+}
+
+NavPlan Fail(NavPlan plan, std::string why) {
+  plan.ok = false;
+  plan.why = std::move(why);
+  return plan;
+}
+
+}  // namespace
+
+bool NavigatorParams::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& text) {
+    if (why) *why = text;
+    return false;
+  };
+  std::string sub;
+  if (!(goal_ahead_m > 0.0 && goal_ahead_m < 0.5 * std::min(terrain.size_x_m, terrain.size_y_m))) {
+    return fail("goal_ahead_m must be > 0 and inside the terrain map (< half its size)");
+  }
+  if (!(length_margin_m >= 0.0 && length_margin_m <= 5.0)) return fail("length_margin_m must be in [0, 5]");
+  if (!(first_sweep_blind_m >= 0.0 && std::isfinite(first_sweep_blind_m))) return fail("first_sweep_blind_m must be >= 0");
+  if (!terrain.IsValid(&sub)) return fail("terrain: " + sub);
+  if (!footprint.IsValid(&sub)) return fail("footprint: " + sub);
+  if (!astar.IsValid(&sub)) return fail("astar: " + sub);
+  if (!corridor.IsValid(&sub)) return fail("corridor: " + sub);
+  if (!follower.IsValid(&sub)) return fail("follower: " + sub);
+  return true;
+}
+
+namespace {
+// One plan with the footprint `length_margin_m` longer at each end.
+NavPlan PlanWithMargin(const PlanRequest& request, const NavigatorParams& params, const VehicleParams& real_vehicle,
+                       double length_margin_m, plan::AStarWorkspace* workspace);
+
+}  // namespace
+
+NavPlan PlanAhead(const PlanRequest& request, const NavigatorParams& params, const VehicleParams& real_vehicle,
+                  plan::AStarWorkspace* workspace) {
+  NavPlan plan = PlanWithMargin(request, params, real_vehicle, params.length_margin_m, workspace);
+  // Step 3's retry: tracking error or a turn left the stand-off touching something while the
+  // vehicle itself is clear. Plan with its own footprint (the reduced margin) rather than
+  // call a clear vehicle blocked; the stand-off still shapes every plan that can have it.
+  if (!plan.ok && plan.failure == plan::PlanFailure::kStartInCollision && params.length_margin_m > 0.0) {
+    NavPlan reduced = PlanWithMargin(request, params, real_vehicle, 0.0, workspace);
+    reduced.expansions += plan.expansions;
+    reduced.searches += plan.searches;
+    return reduced;
+  }
+  return plan;
+}
+
+namespace {
+
+NavPlan PlanWithMargin(const PlanRequest& request, const NavigatorParams& params, const VehicleParams& real_vehicle,
+                       double length_margin_m, plan::AStarWorkspace* workspace) {
+  NavPlan plan;
+  plan.length_margin_m = length_margin_m;
+  VehicleParams vehicle = real_vehicle;  // step 3's footprint; the terrain keeps the real height
+  vehicle.length_m += 2.0 * length_margin_m;
+  const Pose2& pose = request.T_odom_base;
+  plan.goal = Point2{pose.x_m + params.goal_ahead_m * std::cos(request.corridor_yaw_rad),
+                     pose.y_m + params.goal_ahead_m * std::sin(request.corridor_yaw_rad)};
+
+  // 1. Centre the map on the vehicle, corner on the cell grid (so cells of successive maps
+  //    line up and a point never changes cell between plans).
+  terrain::TerrainParams terrain_params = params.terrain;
+  const double cell_m = terrain_params.cell_m;
+  terrain_params.origin_x_m = std::floor((pose.x_m - 0.5 * terrain_params.size_x_m) / cell_m) * cell_m;
+  terrain_params.origin_y_m = std::floor((pose.y_m - 0.5 * terrain_params.size_y_m) / cell_m) * cell_m;
+  std::vector<terrain::Point3> points;
+  const std::size_t previous_size = request.previous_sweep ? request.previous_sweep->size() : 0;
+  points.reserve(request.sweep->size() + previous_size);
+  points.insert(points.end(), request.sweep->begin(), request.sweep->end());
+  if (request.previous_sweep) points.insert(points.end(), request.previous_sweep->begin(), request.previous_sweep->end());
+  if (request.sweep->empty()) return Fail(plan, "the sweep has no points");
+  Outcome<terrain::TerrainMap> map = terrain::BuildTerrainMap(points, terrain_params, real_vehicle);
+  if (!map.ok()) return Fail(plan, "the sweep is unusable: " + map.error().message);
+  plan.points = map.value().points_used;
+
+  // 2. What the vehicle stands on.
+  MarkKnownUnderVehicle(pose, request.previous_sweep == nullptr, params, real_vehicle, vehicle, &map.value());
+  plan.cells_unknown = map.value().cells_unknown;
+  plan.cells_untraversable = map.value().cells_untraversable;
+
+  // 3. C-space and A*.
+  Outcome<plan::CSpace> cspace = plan::BuildCSpace(terrain::CostGrid(map.value()), params.footprint, vehicle);
+  if (!cspace.ok()) return Fail(plan, "C-space: " + cspace.error().message);
+  const plan::PlanResult result = plan::PlanPath(cspace.value(), pose, plan.goal, params.astar, workspace, request.corridor_yaw_rad);
+  plan.expansions = result.expansions;
+  plan.searches = result.searches;
+  plan.goal_radius_m = result.goal_radius_m;
+  plan.cost = result.cost;
+  plan.failure = result.failure;
+  if (!result.ok) return Fail(plan, std::string(plan::PlanFailureName(result.failure)) + ": " + result.why);
+
+  // The path from the vehicle's own position (A* starts at its cell's centre).
+  plan.path.push_back(Point2{pose.x_m, pose.y_m});
+  for (std::size_t i = 1; i < result.path.size(); ++i) {
+    const Point2 next{result.path[i].x_m, result.path[i].y_m};
+    plan.length_m += std::hypot(next.x_m - plan.path.back().x_m, next.y_m - plan.path.back().y_m);
+    plan.path.push_back(next);
+  }
+  if (plan.path.size() < 2) return Fail(plan, "the path has no move: the goal region holds the start");
+  plan.ok = true;
+  return plan;
+}
+
+}  // namespace
+}  // namespace adit::nav

@@ -1,0 +1,103 @@
+// One plan cycle of the explore behaviour: the latest stationary sweep (and the one before)
+// -> terrain map centred on the vehicle -> C-space -> A* to a goal ahead along the corridor
+// (docs/navigation.md, "In the loop").
+//   1. The terrain map (terrain/terrain_map.h) is centred on the vehicle, its corner snapped
+//      to the cell grid, over the points of this sweep and of the previous one. The previous
+//      sweep sees what this one cannot: the floor under the vehicle and the blind band
+//      between the bumper and the first floor return of the steepest tilt line (0.9 m
+//      ahead of a laser 0.9 m up at 45 deg).
+//   2. Cells under the vehicle's footprint at its pose that are still unknown become
+//      traversable at cost 0: the vehicle stands on them. On the first sweep of a mission
+//      (no previous one) the planned footprint of step 3 (with its stand-off at both ends)
+//      and the blind band, first_sweep_blind_m ahead of it, are treated the same way -- the
+//      operator starts the vehicle on clear ground, and the safety reflex still watches it.
+//      Untraversable cells stay so.
+//   3. The footprint planned with is the vehicle's, length_margin_m longer at each end: the
+//      vehicle stops that far short of what blocks it. If the start itself is in collision
+//      with that footprint (tracking error, a turn near a corner) the plan is made again with
+//      the vehicle's own footprint: the reduced margin. C-space (plan/cspace.h) and A* (plan/astar.h) from the vehicle's pose to the point
+//      goal_ahead_m ahead along the corridor direction (nav/corridor_direction.h; the
+//      vehicle's heading when there is no estimate). A* grows the goal region on failure.
+//   4. A result says why it failed: the sweep is unusable (no points, NaN, none in the
+//      map), the vehicle's start is in collision, no goal cell is reachable, the budget is
+//      spent, or the only paths cost too much. Any failure means "blocked".
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "base/pose2.h"
+#include "base/vehicle.h"
+#include "nav/corridor_direction.h"
+#include "nav/path_follower.h"
+#include "plan/astar.h"
+#include "plan/footprint_kernel.h"
+#include "terrain/terrain_map.h"
+
+namespace adit::nav {
+
+// A*'s defaults, but a goal state must face within 45 deg of the corridor (astar.h step 3).
+inline plan::AStarParams ExploreAStarParams() {
+  plan::AStarParams params;
+  params.goal_heading_tolerance_rad = 0.7853981633974483;
+  return params;
+}
+
+struct NavigatorParams {
+  bool enabled = true;               // with a tilt laser in the sensor table; else the gap follower
+  double goal_ahead_m = 5.0;         // the default: one scan interval ahead
+  double first_sweep_blind_m = 0.5;  // step 2: beyond the stand-off; the default mount's band ends 0.8 m past the bumper
+  double length_margin_m = 1.0;      // planned footprint = vehicle + this at each end: a stand-off
+                                     // from what blocks the way (no lateral margin: a 1.5 m
+                                     // passage leaves a 1.2 m vehicle 0.15 m a side)
+  terrain::TerrainParams terrain;    // origin_*: overwritten, the map is centred on the vehicle
+  plan::FootprintParams footprint;
+  plan::AStarParams astar = ExploreAStarParams();
+  CorridorParams corridor;
+  PathFollowerParams follower;
+
+  template <class V>
+  void VisitFields(V& v) {
+    v.Field("enabled", enabled, "", "plan on tilt sweeps (needs a tilt laser); off: the widest-gap follower explores");
+    v.Field("goal_ahead_m", goal_ahead_m, "m", "each plan's goal lies this far ahead along the corridor");
+    v.Field("length_margin_m", length_margin_m, "m", "the planned footprint is this much longer at each end: stand-off from obstacles");
+    v.Field("first_sweep_blind_m", first_sweep_blind_m, "m", "first sweep only: unseen floor this far ahead of the bumper is taken as clear");
+    v.Group("terrain", terrain, "2.5-D terrain map of a sweep (origin is set per plan)");
+    v.Group("footprint", footprint, "oriented footprint kernels of the C-space");
+    v.Group("astar", astar, "A* over the C-space, with the growing goal region");
+    v.Group("corridor", corridor, "corridor direction estimator");
+    v.Group("follower", follower, "PD path follower");
+  }
+  bool IsValid(std::string* why) const;
+};
+
+struct PlanRequest {
+  const std::vector<terrain::Point3>* sweep = nullptr;           // this sweep, odometry frame
+  const std::vector<terrain::Point3>* previous_sweep = nullptr;  // the one before, or null
+  Pose2 T_odom_base;
+  double corridor_yaw_rad = 0.0;  // step 3's direction
+};
+
+struct NavPlan {
+  bool ok = false;
+  std::string why;                // a sentence naming the failure, empty when ok
+  std::vector<Point2> path;       // odometry frame, start first
+  Point2 goal;
+  double cost = 0.0;
+  double length_m = 0.0;
+  std::int64_t expansions = 0;
+  std::int64_t searches = 0;
+  double goal_radius_m = 0.0;
+  double length_margin_m = 0.0;     // the stand-off planned with (0 after step 3's retry)
+  plan::PlanFailure failure = plan::PlanFailure::kNone;  // A*'s, when it was A* that failed
+  std::int64_t points = 0;          // sweep points used
+  std::int64_t cells_unknown = 0;   // of the terrain map, after step 2
+  std::int64_t cells_untraversable = 0;
+};
+
+// Steps 1-4. `workspace` may be null.
+NavPlan PlanAhead(const PlanRequest& request, const NavigatorParams& params, const VehicleParams& vehicle,
+                  plan::AStarWorkspace* workspace);
+
+}  // namespace adit::nav

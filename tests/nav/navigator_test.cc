@@ -1,0 +1,106 @@
+// The plan cycle on hand-built sweeps: a clear corridor gives a path to the goal ahead; a
+// hanging beam, a wall across, an empty or non-finite sweep give a failure with the reason.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <limits>
+
+#include "nav/navigator.h"
+
+using namespace adit;
+using adit::terrain::Point3;
+
+namespace {
+
+// A 4 m wide corridor along x from x0 to x1: floor every 5 cm, walls at y = +-2 up to 2.4 m.
+std::vector<Point3> Corridor(double x0, double x1) {
+  std::vector<Point3> points;
+  for (double x = x0; x < x1; x += 0.05) {
+    for (double y = -1.975; y < 2.0; y += 0.05) points.push_back({x, y, 0.0});
+    for (double z = 0.0; z <= 2.4; z += 0.1) {
+      points.push_back({x, -2.0, z});
+      points.push_back({x, 2.0, z});
+    }
+  }
+  return points;
+}
+
+void AddBeam(std::vector<Point3>* points, double x_m, double z_m) {
+  for (double y = -2.0; y <= 2.0; y += 0.02) {
+    for (double dx = -0.1; dx <= 0.1; dx += 0.05) points->push_back({x_m + dx, y, z_m});
+  }
+}
+
+nav::NavPlan Plan(const std::vector<Point3>& sweep, const std::vector<Point3>* previous = nullptr) {
+  nav::PlanRequest request;
+  request.sweep = &sweep;
+  request.previous_sweep = previous;
+  request.T_odom_base = Pose2{0.0, 0.0, 0.0};
+  request.corridor_yaw_rad = 0.0;
+  return nav::PlanAhead(request, nav::NavigatorParams{}, VehicleParams{}, nullptr);
+}
+
+}  // namespace
+
+TEST_CASE("navigator: a clear corridor gives a path from the vehicle to about 5 m ahead") {
+  // Seen from the vehicle: floor from the blind band on (x >= 1.8), and behind it (previous).
+  const std::vector<Point3> sweep = Corridor(1.8, 10.0);
+  const std::vector<Point3> previous = Corridor(-6.0, 1.8);
+  const nav::NavPlan plan = Plan(sweep, &previous);
+  REQUIRE(plan.ok);
+  CHECK(plan.path.front().x_m == 0.0);
+  CHECK(plan.path.back().x_m == Approx(5.0).margin(0.6));
+  CHECK(std::abs(plan.path.back().y_m) < 0.6);
+  CHECK(plan.length_m == Approx(5.0).margin(0.7));
+}
+
+TEST_CASE("navigator: the first sweep takes the blind band ahead of the bumper as clear; later sweeps do not") {
+  const std::vector<Point3> sweep = Corridor(1.8, 10.0);
+  CHECK(Plan(sweep).ok);  // no previous sweep: the first of the mission
+  // With a previous sweep that saw nothing of the band, the band stays unknown: blocked.
+  const std::vector<Point3> previous = Corridor(-6.0, -1.5);
+  const nav::NavPlan plan = Plan(sweep, &previous);
+  CHECK_FALSE(plan.ok);
+}
+
+TEST_CASE("navigator: a beam hanging 0.8 m over the floor 3 m ahead blocks, with the reason") {
+  std::vector<Point3> sweep = Corridor(1.8, 10.0);
+  const std::vector<Point3> previous = Corridor(-6.0, 1.8);
+  AddBeam(&sweep, 3.0, 0.8);
+  const nav::NavPlan plan = Plan(sweep, &previous);
+  CHECK_FALSE(plan.ok);
+  CHECK(plan.why.find("no_goal_reachable") != std::string::npos);
+  CHECK(plan.cells_untraversable > 0);
+  // The same beam at 1.6 m is above the 1.1 m the vehicle needs: the way is open.
+  std::vector<Point3> high = Corridor(1.8, 10.0);
+  AddBeam(&high, 3.0, 1.6);
+  CHECK(Plan(high, &previous).ok);
+}
+
+TEST_CASE("navigator: degenerate sweeps fail with a reason, never as free space") {
+  const std::vector<Point3> empty;
+  const nav::NavPlan none = Plan(empty);
+  CHECK_FALSE(none.ok);
+  CHECK(none.why == "the sweep has no points");
+  std::vector<Point3> nan_sweep = Corridor(1.8, 10.0);
+  nan_sweep[7].z_m = std::numeric_limits<double>::quiet_NaN();
+  const nav::NavPlan bad = Plan(nan_sweep);
+  CHECK_FALSE(bad.ok);
+  CHECK(bad.why.find("point 7") != std::string::npos);
+  const std::vector<Point3> far = {{500.0, 0.0, 0.0}};
+  CHECK(Plan(far).why.find("no point of the sweep falls inside the map") != std::string::npos);
+}
+
+TEST_CASE("navigator: the stand-off keeps the path's end length_margin_m short of a face") {
+  // A face across the corridor at x = 4.5: the vehicle's centre may come to 4.5 - 1 - 1 m.
+  std::vector<Point3> sweep = Corridor(1.8, 4.5);
+  for (double y = -2.0; y <= 2.0; y += 0.05) {
+    for (double z = 0.0; z <= 2.4; z += 0.05) sweep.push_back({4.5, y, z});
+  }
+  const std::vector<Point3> previous = Corridor(-6.0, 1.8);
+  const nav::NavPlan plan = Plan(sweep, &previous);
+  if (plan.ok) {
+    CHECK(plan.path.back().x_m <= 2.5 + 0.15);
+  } else {
+    CHECK(plan.why.find("no_goal_reachable") != std::string::npos);
+  }
+}
