@@ -56,8 +56,10 @@ std::optional<PointXY> PositionAt(const std::vector<StampedPose>& trajectory, Ti
   return PointXY{p.T_map_base.x_m, p.T_map_base.y_m};
 }
 
-// A light frame with 10 m gridlines around the trajectory, when there is no map to draw on.
-MapPicture BlankFrame(const std::vector<StampedPose>& trajectory) {
+// A light frame with gridlines every 10 m (coarser for long routes: at most ~20 lines a
+// side) around the trajectory, when there is no map to draw on. None when the trajectory
+// spans more than 10 000 km (no picture could show it).
+std::optional<MapPicture> BlankFrame(const std::vector<StampedPose>& trajectory) {
   double x0 = 0, x1 = 0, y0 = 0, y1 = 0;
   for (std::size_t i = 0; i < trajectory.size(); ++i) {
     const Pose2& p = trajectory[i].T_map_base;
@@ -67,14 +69,18 @@ MapPicture BlankFrame(const std::vector<StampedPose>& trajectory) {
     y1 = i == 0 ? p.y_m : std::max(y1, p.y_m);
   }
   x0 -= 5.0, y0 -= 5.0, x1 += 5.0, y1 += 5.0;
-  const double pixel_m = std::max(0.05, std::max(x1 - x0, y1 - y0) / 1600.0);
+  const double span_m = std::max(x1 - x0, y1 - y0);
+  if (!(span_m <= 1e7)) return std::nullopt;
+  const double pixel_m = std::max(0.05, span_m / 1600.0);
   MapPicture picture;
   picture.frame = {static_cast<int>(std::ceil((x1 - x0) / pixel_m)), static_cast<int>(std::ceil((y1 - y0) / pixel_m)),
                    pixel_m, x0, y0};
   picture.image = RgbImage(picture.frame.width, picture.frame.height, Rgb{246, 246, 242});
   const Rgb grid{222, 224, 228};
-  for (double x = std::ceil(x0 / 10.0) * 10.0; x <= x1; x += 10.0) DrawPolyline({{x, y0}, {x, y1}}, grid, 1, &picture);
-  for (double y = std::ceil(y0 / 10.0) * 10.0; y <= y1; y += 10.0) DrawPolyline({{x0, y}, {x1, y}}, grid, 1, &picture);
+  const double step_m = std::max(10.0, NiceStep(span_m, 20));
+  const double gx = std::ceil(x0 / step_m) * step_m, gy = std::ceil(y0 / step_m) * step_m;
+  for (int i = 0; i <= 40 && gx + i * step_m <= x1; ++i) DrawPolyline({{gx + i * step_m, y0}, {gx + i * step_m, y1}}, grid, 1, &picture);
+  for (int i = 0; i <= 40 && gy + i * step_m <= y1; ++i) DrawPolyline({{x0, gy + i * step_m}, {x1, gy + i * step_m}}, grid, 1, &picture);
   return picture;
 }
 
@@ -96,7 +102,12 @@ Outcome<Section> MapSection(const ReportInputs& in, const std::vector<StampedPos
     if (!raster.ok()) return raster.error();
     picture = std::move(raster.value());
   } else {
-    picture = BlankFrame(trajectory);
+    std::optional<MapPicture> blank = BlankFrame(trajectory);
+    if (!blank) {
+      s.markdown += "The trajectory spans more than 10 000 km: not drawn.\n\n";
+      return s;
+    }
+    picture = std::move(*blank);
   }
   std::vector<PointXY> path;
   for (const StampedPose& p : trajectory) path.push_back({p.T_map_base.x_m, p.T_map_base.y_m});
@@ -121,7 +132,7 @@ Outcome<Section> MapSection(const ReportInputs& in, const std::vector<StampedPos
                 " poses); green disc: start; black square: end; red crosses: where the robot was blocked or turned "
                 "back (" + std::to_string(blocked) + "). " +
                 (in.map ? "Map: occupancy grid (white free, black occupied, blue-grey unknown)"
-                        : "No map: light grid lines every 10 m") +
+                        : "No map: light grid lines every 10 m or more") +
                 "; 1 pixel = " + Fixed(picture.frame.pixel_m, 3) + " m, north (+y) up.\n\n";
   return s;
 }
@@ -139,8 +150,12 @@ Outcome<Section> TimelineSection(const TraceDigest& trace) {
   for (std::size_t i = 0; i < trace.changes.size(); ++i) {
     const TraceStateChange& c = trace.changes[i];
     const TimeUs to_us = i + 1 < trace.changes.size() ? trace.changes[i + 1].t_us : end_us;
-    const std::int64_t span = end_us - start_us;
-    const int x0 = static_cast<int>((c.t_us - start_us) * 720 / span), x1 = static_cast<int>((to_us - start_us) * 720 / span);
+    // In doubles and clamped: trace times are any int64, in any order.
+    const double span = static_cast<double>(end_us) - static_cast<double>(start_us);
+    auto column = [&](TimeUs t) {
+      return static_cast<int>(std::clamp((static_cast<double>(t) - static_cast<double>(start_us)) / span * 720.0, 0.0, 720.0));
+    };
+    const int x0 = column(c.t_us), x1 = column(to_us);
     for (int x = x0; x < std::max(x1, x0 + 1); ++x) {
       for (int y = 0; y < 24; ++y) strip.Set(x, y, StateColour(c.to));
     }

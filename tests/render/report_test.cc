@@ -158,3 +158,29 @@ TEST_CASE("routine events are counted, rare ones listed") {
 
 }  // namespace
 }  // namespace adit::render
+
+namespace adit::render {
+namespace {
+
+// Found by fuzz/render_trace_fuzz: state times far apart overflowed the timeline's
+// integer column (a loop over ~2^31 columns), and poses 1e300 m apart made the blank
+// frame's gridline loop endless. Both must finish at once.
+TEST_CASE("extreme trace times and positions make a report, not a hang") {
+  const std::string trace =
+      "{\"t_us\":9000000000000000,\"type\":\"state\",\"from\":\"idle\",\"to\":\"explore\",\"reason\":\"a\"}\n"
+      "{\"t_us\":-9000000000000000,\"type\":\"state\",\"from\":\"explore\",\"to\":\"blocked\",\"reason\":\"b\"}\n"
+      "{\"t_us\":5,\"type\":\"pose\",\"x_m\":1e300,\"y_m\":0,\"yaw_rad\":0}\n"
+      "{\"t_us\":6,\"type\":\"pose\",\"x_m\":-1e300,\"y_m\":-1e300,\"yaw_rad\":0}\n";
+  ReportInputs in;
+  in.title = "extreme";
+  in.trace = DigestTrace(trace, "t").value();
+  Outcome<ReportFiles> r = BuildReport(in);
+  REQUIRE(r.ok());
+  CHECK(r.value().markdown.find("spans more than 10 000 km: not drawn") != std::string::npos);
+  CHECK(r.value().markdown.find("| blocked |") != std::string::npos);
+  in.trace->poses = {{0, Pose2{0, 0, 0}}, {1, Pose2{5000, 20, 0}}};  // 5 km: coarse gridlines
+  REQUIRE(BuildReport(in).ok());
+}
+
+}  // namespace
+}  // namespace adit::render
