@@ -6,5 +6,6 @@ add_library(adit_control STATIC
   route_follower.cc
   safety_reflex.cc
   scan_points.cc
+  wall_centring.cc
 )
 target_link_libraries(adit_control PUBLIC adit_base Eigen3::Eigen)

@@ -1,5 +1,6 @@
 #include "core/core.h"
 
+#include <cmath>
 #include <variant>
 
 #include "base/check.h"
@@ -36,6 +37,8 @@ Core::Core(const CoreParams& params, const SensorTable& sensors) : params_(param
 
 // Odometry when there is any; otherwise SLAM's estimate (a log without wheel odometry).
 // Only one source ever feeds a mission, so breadcrumbs, plans and the exit use one frame.
+// (SLAM first would hold the corridor better over long retracts, but in a featureless drift
+// Slam2d under-reports the distance driven -- docs/vertical-slam.md -- so not yet.)
 std::optional<Pose2> Core::CurrentPose() const {
   if (std::optional<Pose2> pose = odometry_.T_odom_base()) return pose;
   if (slam_ && slam_has_pose_) return slam_->T_map_base();
@@ -58,6 +61,7 @@ StepOutput Core::Step(const Frame& frame) {
   }
   obs.odometer_m = odometry_.odometer_m();
   obs.pose = CurrentPose();
+  obs.route_start_reached = route_start_reached_;
   if (nav_available_ && obs.pose && supervisor_.state == MissionState::kExplore && !path_active_) {
     obs.path_wanted = path_wanted_;
   }
@@ -187,8 +191,20 @@ Command Core::Behave(MissionState state) {
   const std::optional<Pose2> pose = CurrentPose();
   if (state == MissionState::kRetract) {
     if (!pose) return Command{};
-    const RouteFollowResult follow =
-        FollowRouteBackwards(&route_.mutable_route(), *pose, params_.vehicle, params_.route);
+    RouteFollowResult follow = FollowRouteBackwards(&route_.mutable_route(), *pose, params_.vehicle, params_.route);
+    route_start_reached_ = follow.start_reached;
+    // Breadcrumbs say how far and which way; the side walls, when both are seen, say where
+    // the middle is (odometry drift moves the breadcrumbs, not the walls).
+    if (params_.wall_centring.enabled && !follow.command.stop && last_horizontal_scan_) {
+      if (const auto centring = MeasureWallCentring(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring,
+                                                    corridor_width_m_)) {
+        if (!centring->one_sided) corridor_width_m_ = centring->width_m;
+        const double curvature_inv_m = ReverseCentringCurvature(*centring, params_.wall_centring);
+        follow.command.curvature_inv_m = curvature_inv_m;
+        follow.command.speed_mps = -params_.route.retract_speed_mps /
+                                   (1.0 + params_.route.turn_slowdown_m * std::abs(curvature_inv_m));
+      }
+    }
     return follow.command;
   }
   return Command{};  // idle, scan, blocked, exited, aborted: stand still

@@ -87,6 +87,8 @@ class Core {
   std::string path_wanted_ = "no plan yet";     // why not, when !path_active_
   std::unique_ptr<plan::AStarWorkspace> astar_workspace_;
   std::optional<LaserScan> last_horizontal_scan_;
+  bool route_start_reached_ = false;           // retract: the route follower passed the start
+  std::optional<double> corridor_width_m_;  // the retract's last two-sided wall measurement
   bool reflex_active_ = false;  // to report reflex stops once, not on every step
   TimeUs now_us_ = 0;
   std::int64_t frames_ = 0;

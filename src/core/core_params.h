@@ -10,6 +10,7 @@
 #include "control/gap_follower.h"
 #include "control/route_follower.h"
 #include "control/safety_reflex.h"
+#include "control/wall_centring.h"
 #include "mission/mission_params.h"
 #include "nav/navigator.h"
 #include "slam/slam2d.h"
@@ -22,6 +23,7 @@ struct CoreParams {
   ReflexParams reflex;
   GapFollowerParams gap_follower;
   RouteParams route;
+  WallCentringParams wall_centring;
   nav::NavigatorParams nav;
   CommandLimitsParams limits;
   // 2-D SLAM inside Step. Off by default for now: control still steers by odometry, and
@@ -38,6 +40,7 @@ struct CoreParams {
     v.Group("reflex", reflex, "safety reflex: the stopping envelope's margins");
     v.Group("gap_follower", gap_follower, "explore without the planner (no tilt laser, no pose, nav off): widest free gap");
     v.Group("route", route, "retract behaviour: reverse along the breadcrumbs of the way in");
+    v.Group("wall_centring", wall_centring, "retract: keep to the middle between the side walls (odometry drifts)");
     v.Group("nav", nav, "explore with the planner: sweep -> terrain -> C-space -> A* -> PD follower (docs/navigation.md)");
     v.Group("limits", limits, "command limits applied last: speed ramp");
     v.Group("slam", slam, "2-D SLAM: scan matching, local maps, pose graph, loop closure (docs/slam2d.md)");

@@ -258,13 +258,19 @@ void CheckScan(Step& st) {
 }
 
 void CheckExit(Step& st) {
-  if (st.s.state != S::kRetract || !st.s.start_pose || !st.obs.pose) return;
-  const double dx_m = st.obs.pose->x_m - st.s.start_pose->x_m;
-  const double dy_m = st.obs.pose->y_m - st.s.start_pose->y_m;
-  const double from_start_m = std::sqrt(dx_m * dx_m + dy_m * dy_m);
-  if (from_start_m <= st.p.exit_radius_m) {
-    ChangeTo(st, S::kExited, TransitionId::kT15Exit,
-             Fixed2(from_start_m) + " m from the start <= " + Fixed2(st.p.exit_radius_m) + " m");
+  if (st.s.state != S::kRetract) return;
+  if (st.s.start_pose && st.obs.pose) {
+    const double dx_m = st.obs.pose->x_m - st.s.start_pose->x_m;
+    const double dy_m = st.obs.pose->y_m - st.s.start_pose->y_m;
+    const double from_start_m = std::sqrt(dx_m * dx_m + dy_m * dy_m);
+    if (from_start_m <= st.p.exit_radius_m) {
+      ChangeTo(st, S::kExited, TransitionId::kT15Exit,
+               Fixed2(from_start_m) + " m from the start <= " + Fixed2(st.p.exit_radius_m) + " m");
+      return;
+    }
+  }
+  if (st.obs.route_start_reached) {
+    ChangeTo(st, S::kExited, TransitionId::kT15Exit, "the route back reached its first breadcrumb");
   }
 }
 

@@ -54,6 +54,9 @@ struct Observation {
   // Set by the core while exploring with the planner and no path to follow (none yet, done,
   // lost): why. Non-empty makes T12 ask for a sweep now, whatever the distance.
   std::string path_wanted;
+  // Set by the core in retract once the route follower has passed the route's first
+  // breadcrumb: T15 fires even if the pose (odometry, drifted) says the start is farther.
+  bool route_start_reached = false;
   double odometer_m = 0.0;        // path length driven, summed from odometry; never decreases
   std::optional<Pose2> pose;      // latest T_x_base, x one fixed frame (odom or map); nullopt
                                   // until the core has one. Only distances from it are used.

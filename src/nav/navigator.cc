@@ -48,6 +48,34 @@ void MarkKnownUnderVehicle(const Pose2& T_odom_base, bool first_sweep, const Nav
   }
 }
 
+bool Traversable(const terrain::TerrainMap& map, double x_m, double y_m) {
+  int ix = 0, iy = 0;
+  return map.cells.CellOf(x_m, y_m, &ix, &iy) && map.cells.At(ix, iy).state == terrain::CellState::kTraversable;
+}
+
+// Step 3's centring: the goal moved across the corridor to the middle of the traversable
+// span through it (walked in quarter cells, up to half the map). Without it the vehicle keeps
+// whatever offset it has -- the corridor line is fitted to its own positions -- and odometry
+// drift carries it, plan by plan, toward a wall. A goal on a blocked or unknown cell stays,
+// and so does one where either side stays free for reach_m: that is a junction or a room,
+// and its middle may lie in a cross-cut (Mathies at 200 m).
+Point2 CentreAcross(const terrain::TerrainMap& map, const Point2& goal, double corridor_yaw_rad, double reach_m) {
+  if (!Traversable(map, goal.x_m, goal.y_m)) return goal;
+  const double px = -std::sin(corridor_yaw_rad), py = std::cos(corridor_yaw_rad);  // to the left
+  const double step_m = 0.25 * map.cells.cell_m();
+  auto free_until = [&](double sign) {
+    double d = 0.0;
+    while (d + step_m <= reach_m && Traversable(map, goal.x_m + sign * (d + step_m) * px, goal.y_m + sign * (d + step_m) * py)) {
+      d += step_m;
+    }
+    return d;
+  };
+  const double left_m = free_until(1.0), right_m = free_until(-1.0);
+  if (left_m + step_m > reach_m || right_m + step_m > reach_m) return goal;
+  const double shift_m = 0.5 * (left_m - right_m);
+  return Point2{goal.x_m + shift_m * px, goal.y_m + shift_m * py};
+}
+
 NavPlan Fail(NavPlan plan, std::string why) {
   plan.ok = false;
   plan.why = std::move(why);
@@ -65,6 +93,8 @@ bool NavigatorParams::IsValid(std::string* why) const {
   if (!(goal_ahead_m > 0.0 && goal_ahead_m < 0.5 * std::min(terrain.size_x_m, terrain.size_y_m))) {
     return fail("goal_ahead_m must be > 0 and inside the terrain map (< half its size)");
   }
+  if (!(centre_reach_m > 0.0 && centre_reach_m <= 10.0)) return fail("centre_reach_m must be in (0, 10]");
+  if (!(start_tolerance_m >= 0.0 && start_tolerance_m <= 1.0)) return fail("start_tolerance_m must be in [0, 1]");
   if (!(length_margin_m >= 0.0 && length_margin_m <= 5.0)) return fail("length_margin_m must be in [0, 5]");
   if (!(first_sweep_blind_m >= 0.0 && std::isfinite(first_sweep_blind_m))) return fail("first_sweep_blind_m must be >= 0");
   if (!terrain.IsValid(&sub)) return fail("terrain: " + sub);
@@ -92,7 +122,30 @@ NavPlan PlanAhead(const PlanRequest& request, const NavigatorParams& params, con
     NavPlan reduced = PlanWithMargin(request, params, real_vehicle, 0.0, workspace);
     reduced.expansions += plan.expansions;
     reduced.searches += plan.searches;
-    return reduced;
+    plan = std::move(reduced);
+  }
+  // Still "in collision" where the vehicle stands unharmed: the map and the pose disagree by
+  // a cell or two (odometry, 0.1 m cells) -- in a 1.5 m passage that is all the slack there
+  // is. Plan from the nearest start beside it, up to start_tolerance_m across the heading;
+  // the path's first point is the vehicle itself, so the follower steers onto the plan.
+  const double step_m = params.terrain.cell_m;
+  for (double offset_m = step_m; !plan.ok && plan.failure == plan::PlanFailure::kStartInCollision &&
+                                 offset_m <= params.start_tolerance_m + 1e-9;
+       offset_m += step_m) {
+    for (double sign : {1.0, -1.0}) {
+      PlanRequest shifted = request;
+      shifted.T_odom_base.x_m -= sign * offset_m * std::sin(request.T_odom_base.yaw_rad);
+      shifted.T_odom_base.y_m += sign * offset_m * std::cos(request.T_odom_base.yaw_rad);
+      NavPlan beside = PlanWithMargin(shifted, params, real_vehicle, 0.0, workspace);
+      beside.expansions += plan.expansions;
+      beside.searches += plan.searches;
+      if (beside.ok) {
+        beside.path.insert(beside.path.begin(), Point2{request.T_odom_base.x_m, request.T_odom_base.y_m});
+        beside.start_offset_m = sign * offset_m;
+        plan = std::move(beside);
+        break;
+      }
+    }
   }
   return plan;
 }
@@ -130,7 +183,10 @@ NavPlan PlanWithMargin(const PlanRequest& request, const NavigatorParams& params
   plan.cells_unknown = map.value().cells_unknown;
   plan.cells_untraversable = map.value().cells_untraversable;
 
-  // 3. C-space and A*.
+  // 3. Centre the goal across the corridor, then C-space and A*.
+  if (params.centre_goal) {
+    plan.goal = CentreAcross(map.value(), plan.goal, request.corridor_yaw_rad, params.centre_reach_m);
+  }
   Outcome<plan::CSpace> cspace = plan::BuildCSpace(terrain::CostGrid(map.value()), params.footprint, vehicle);
   if (!cspace.ok()) return Fail(plan, "C-space: " + cspace.error().message);
   const plan::PlanResult result = plan::PlanPath(cspace.value(), pose, plan.goal, params.astar, workspace, request.corridor_yaw_rad);

@@ -12,10 +12,15 @@
 //      and the blind band, first_sweep_blind_m ahead of it, are treated the same way -- the
 //      operator starts the vehicle on clear ground, and the safety reflex still watches it.
 //      Untraversable cells stay so.
-//   3. The footprint planned with is the vehicle's, length_margin_m longer at each end: the
+//   3. The goal is moved across the corridor to the middle of the traversable span through
+//      it (centre_goal): the corridor line follows the vehicle's own positions, so without
+//      this an offset never shrinks and odometry drift walks the vehicle into a wall.
+//      The footprint planned with is the vehicle's, length_margin_m longer at each end: the
 //      vehicle stops that far short of what blocks it. If the start itself is in collision
 //      with that footprint (tracking error, a turn near a corner) the plan is made again with
-//      the vehicle's own footprint: the reduced margin. C-space (plan/cspace.h) and A* (plan/astar.h) from the vehicle's pose to the point
+//      the vehicle's own footprint: the reduced margin; and if the vehicle's own footprint
+//      is "in collision" where it stands unharmed, from a start up to start_tolerance_m
+//      beside it (the map and the pose disagree by a cell or two). C-space (plan/cspace.h) and A* (plan/astar.h) from the vehicle's pose to the point
 //      goal_ahead_m ahead along the corridor direction (nav/corridor_direction.h; the
 //      vehicle's heading when there is no estimate). A* grows the goal region on failure.
 //   4. A result says why it failed: the sweep is unusable (no points, NaN, none in the
@@ -37,10 +42,11 @@
 
 namespace adit::nav {
 
-// A*'s defaults, but a goal state must face within 45 deg of the corridor (astar.h step 3).
+// A*'s defaults, but a goal state must face along the corridor, within one heading bin (astar.h
+// step 3): a path that ends 20-40 deg off leaves the next plan starting across the drift.
 inline plan::AStarParams ExploreAStarParams() {
   plan::AStarParams params;
-  params.goal_heading_tolerance_rad = 0.7853981633974483;
+  params.goal_heading_tolerance_rad = 0.2;  // one heading bin (11.25 deg) each way
   return params;
 }
 
@@ -48,6 +54,9 @@ struct NavigatorParams {
   bool enabled = true;               // with a tilt laser in the sensor table; else the gap follower
   double goal_ahead_m = 5.0;         // the default: one scan interval ahead
   double first_sweep_blind_m = 0.5;  // step 2: beyond the stand-off; the default mount's band ends 0.8 m past the bumper
+  double start_tolerance_m = 0.2;     // step 3: a start "in collision" may shift this far across
+  double centre_reach_m = 3.0;       // step 3: free farther than this on a side: a junction, no centring
+  bool centre_goal = true;           // step 3: goal to the middle of the free span across the corridor
   double length_margin_m = 1.0;      // planned footprint = vehicle + this at each end: a stand-off
                                      // from what blocks the way (no lateral margin: a 1.5 m
                                      // passage leaves a 1.2 m vehicle 0.15 m a side)
@@ -61,6 +70,9 @@ struct NavigatorParams {
   void VisitFields(V& v) {
     v.Field("enabled", enabled, "", "plan on tilt sweeps (needs a tilt laser); off: the widest-gap follower explores");
     v.Field("goal_ahead_m", goal_ahead_m, "m", "each plan's goal lies this far ahead along the corridor");
+    v.Field("start_tolerance_m", start_tolerance_m, "m", "a start in collision may be shifted this far across the heading (map and pose disagree)");
+    v.Field("centre_reach_m", centre_reach_m, "m", "centring looks this far each side; farther free space is a junction (no centring)");
+    v.Field("centre_goal", centre_goal, "", "move the goal across the corridor to the middle of the traversable span");
     v.Field("length_margin_m", length_margin_m, "m", "the planned footprint is this much longer at each end: stand-off from obstacles");
     v.Field("first_sweep_blind_m", first_sweep_blind_m, "m", "first sweep only: unseen floor this far ahead of the bumper is taken as clear");
     v.Group("terrain", terrain, "2.5-D terrain map of a sweep (origin is set per plan)");
@@ -90,6 +102,7 @@ struct NavPlan {
   std::int64_t searches = 0;
   double goal_radius_m = 0.0;
   double length_margin_m = 0.0;     // the stand-off planned with (0 after step 3's retry)
+  double start_offset_m = 0.0;      // across the heading, left positive (step 3's shifted start)
   plan::PlanFailure failure = plan::PlanFailure::kNone;  // A*'s, when it was A* that failed
   std::int64_t points = 0;          // sweep points used
   std::int64_t cells_unknown = 0;   // of the terrain map, after step 2

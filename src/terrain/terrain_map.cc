@@ -50,8 +50,10 @@ void FillCell(int ix, int iy, const Bins& bins, const std::vector<double>& cell_
   for (int y = y0; y <= y1; ++y) {
     for (int x = x0; x <= x1; ++x) {
       const std::size_t c = grid->Index(x, y);
+      const bool own = x == ix && y == iy;
       for (std::int64_t k = bins.begin[c]; k < bins.begin[c + 1]; ++k) {
         const double z = bins.z_m[k];
+        if (!own && z > ground_cut) continue;  // a neighbour's wall or roof is its own (step 4)
         if (z <= roof_cut) z_high = std::max(z_high, z);
         if (z > ground_cut) overhead = std::min(overhead, z);
       }

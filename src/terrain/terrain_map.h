@@ -10,6 +10,10 @@
 //   4. Per region: z_low = the lowest z; z_high = the highest z with z - z_low <= vehicle
 //      height + height_margin_m (points above that are a roof); ruggedness = z_high - z_low;
 //      clearance = (lowest z more than step_m_max above z_low) - z_low, +inf when none.
+//      A neighbour's points count only up to z_low + step_m_max: the overlap is there for
+//      low things on a border (a rail, a step's foot); a wall or a roof marks its own cells,
+//      and does not widen by a cell on every side (which left a 1.2 m vehicle no room in a
+//      1.5 m passage: 1.1 m of free cells).
 //   5. A cell is untraversable when ruggedness > step_m_max or clearance < vehicle height +
 //      height_margin_m (a low roof or a hanging beam); unknown when it has no points of its
 //      own -- never free; otherwise traversable with cost round(cost_max * ruggedness /

@@ -300,3 +300,26 @@ TEST_CASE("T17 guard: a terrain block with a silent laser waits; BlockOnTerrain 
 
 }  // namespace
 }  // namespace adit
+
+namespace adit {
+namespace {
+
+TEST_CASE("T15 by the route: the route follower at the first breadcrumb exits though the pose is far") {
+  Harness h;
+  h.Start();
+  h.Drive(50.0);
+  h.Operator(OperatorAction::kReturn);
+  REQUIRE(h.mission_state() == MissionState::kRetract);
+  CHECK(h.Alive(100'000).changes.empty());  // 50 m from the start by the pose
+  const SupervisorOutput out = h.Step(100'000, [](Observation& o) {
+    o.horizontal_laser_frame = true;
+    o.gas = GasReading{0, 0.1, 20.9, 0};
+    o.route_start_reached = true;
+  });
+  REQUIRE(out.changes.size() == 1);
+  CHECK(out.transition_ids[0] == TransitionId::kT15Exit);
+  CHECK(out.changes[0].reason == "the route back reached its first breadcrumb");
+}
+
+}  // namespace
+}  // namespace adit

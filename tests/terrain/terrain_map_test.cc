@@ -59,12 +59,14 @@ TEST_CASE("a flat floor is traversable at zero cost everywhere") {
   CHECK(std::isinf(cell.clearance_m));
 }
 
-TEST_CASE("a 0.3 m step shows as ruggedness at its edge only") {
+TEST_CASE("a 0.3 m step shows as ruggedness at its edge only, on its high side") {
   const TerrainMap map = Build(Sample([](double x, double) { return x < 2.0 ? 0.0 : 0.3; }));
-  // Cells 19 and 20 straddle the edge at x = 2.0 m (cell 20 starts there).
-  CHECK(map.cells.At(19, 10).ruggedness_m == Approx(0.3));
+  // Cells 19 and 20 straddle the edge at x = 2.0 m (cell 20 starts there). The high cell sees
+  // the low floor in its region; the low cell does not count its neighbour's 0.3 m points
+  // (above step_m_max: the step is the high cell's own), so the step is one cell wide.
+  CHECK(map.cells.At(19, 10).ruggedness_m == Approx(0.0));
   CHECK(map.cells.At(20, 10).ruggedness_m == Approx(0.3));
-  CHECK(map.cells.At(19, 10).state == CellState::kUntraversable);
+  CHECK(map.cells.At(19, 10).state == CellState::kTraversable);
   CHECK(map.cells.At(20, 10).state == CellState::kUntraversable);
   CHECK(map.cells.At(17, 10).state == CellState::kTraversable);
   CHECK(map.cells.At(22, 10).state == CellState::kTraversable);

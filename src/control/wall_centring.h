@@ -1,0 +1,74 @@
+// Where the vehicle is across the drift it stands in, from the side walls the horizontal
+// laser sees beside its front: used by the retract to stay centred while it reverses along
+// breadcrumbs that odometry drift has shifted (Mathies: 1.3 m of lateral drift in 176 m,
+// enough to meet a wall on the way back).
+//   1. Side points: real returns in the base frame with along_m_min <= x <= along_m_max and
+//      side_m_min <= |y| <= side_m_max -- the wall beside the front bumper, left and right.
+//   2. Per side, a least-squares line y = a + b x; it counts when it has points_min points,
+//      an RMS residual <= residual_m_max (a cross-cut or a pillar gap breaks the line) and
+//      |b| <= slope_max.
+//   3. With both lines: the centre line is their mean; offset_m = -(a_l + a_r) / 2 is the
+//      vehicle's distance left of it, corridor_yaw_rad = atan((b_l + b_r) / 2) its direction
+//      in the base frame, width_m = a_l - a_r.
+//      With one line only (a cross-cut or a gap on the other side) and the width of the last
+//      two-sided measurement given: the centre is that half-width in from the one wall.
+//      Without it, the breadcrumbs -- drifted with the odometry -- would steer the vehicle
+//      into the corner where the missing wall resumes (Mathies, the cross-cut at 200 m).
+//   4. Reversing along the centre line (path_follower's law, backwards): curvature
+//      = -kp * offset - kd * corridor_yaw. Positive offset (left of centre) gives a negative
+//      curvature, which backwards turns the rear to the right.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "base/frame.h"
+#include "base/pose2.h"
+
+namespace adit {
+
+struct WallCentringParams {
+  bool enabled = true;
+  double along_m_min = 0.5;     // step 1: from the middle of the vehicle ...
+  double along_m_max = 4.0;     // ... to 3 m past the front bumper
+  double side_m_min = 0.3;      // inside the vehicle's half-width nothing is a side wall
+  double side_m_max = 4.0;      // a drift up to 8 m wide
+  std::int64_t points_min = 10; // step 2
+  double residual_m_max = 0.1;  // step 2: rough rib, not a cross-cut
+  double slope_max = 0.5;       // step 2: within 27 deg of the vehicle's axis
+  double kp_per_m2 = 1.0;       // step 4 (critically damped, as nav/path_follower.h)
+  double kd_per_m = 2.0;
+
+  template <class V>
+  void VisitFields(V& v) {
+    v.Field("enabled", enabled, "", "retract: steer to the centre between the side walls when both are seen");
+    v.Field("along_m_min", along_m_min, "m", "side points from this far forward of the centre");
+    v.Field("along_m_max", along_m_max, "m", "side points up to this far forward of the centre");
+    v.Field("side_m_min", side_m_min, "m", "side points at least this far to the side");
+    v.Field("side_m_max", side_m_max, "m", "side points at most this far to the side");
+    v.Field("points_min", points_min, "", "points a wall line needs");
+    v.Field("residual_m_max", residual_m_max, "m", "largest RMS residual of a wall line");
+    v.Field("slope_max", slope_max, "", "largest |slope| of a wall line in the base frame");
+    v.Field("kp_per_m2", kp_per_m2, "1/m^2", "curvature per metre off the centre line");
+    v.Field("kd_per_m", kd_per_m, "1/m", "curvature per radian of the corridor's direction");
+  }
+  bool IsValid(std::string* why) const;
+};
+
+struct WallCentring {
+  double offset_m = 0.0;          // the vehicle left of the centre line
+  double corridor_yaw_rad = 0.0;  // the centre line's direction in the base frame
+  double width_m = 0.0;
+  bool one_sided = false;  // from one wall and the width hint
+};
+
+// Steps 1-3, or nullopt when no side has a good line (or only one and no width_hint_m).
+std::optional<WallCentring> MeasureWallCentring(const LaserScan& scan, const MountPose& T_base_sensor,
+                                                const WallCentringParams& params,
+                                                std::optional<double> width_hint_m = std::nullopt);
+
+// Step 4: the curvature that reverses the vehicle onto the centre line.
+double ReverseCentringCurvature(const WallCentring& centring, const WallCentringParams& params);
+
+}  // namespace adit
