@@ -14,6 +14,7 @@
 // and prints its wall time to stdout; progress goes to stderr. Frames are fed in log order,
 // exactly as Core::Step will feed them. --odometry-only writes the raw odometry nearest each
 // scan's stamp instead of SLAM (the evaluator's reference check).
+#include <filesystem>
 #include <sys/stat.h>
 
 #include <algorithm>
@@ -24,6 +25,9 @@
 #include <string>
 #include <vector>
 
+#ifdef ADIT_HAVE_RENDER
+#include "render/report.h"
+#endif
 #include "cli/commands.h"
 #include "import/carmen_reader.h"
 #include "io/file.h"
@@ -314,6 +318,12 @@ int RunMap(const MapArgs& args) {
   if (!args.no_grid) {
     if (Status s = WriteGrid(log.value(), laser_id, run.trajectory, args.out_dir)) return Fail(s->message, 2);
   }
+#ifdef ADIT_HAVE_RENDER
+  // DIR/report.md with its pictures (docs/render.md): trajectory on the map, 3-D view, hashes.
+  render::ReportRequest report = render::FindReportInputs(args.out_dir);
+  report.title = "adit map " + std::filesystem::path(args.log).filename().string();
+  if (Status s = render::WriteMissionReport(report)) return Fail(s->message, 2);
+#endif
   std::printf("adit map: %zu scans; load %.2f s, mapping %.2f s, grid %.2f s, total %.2f s wall\n",
               run.trajectory.size(), load_s, slam_s, SecondsSince(grid_start), SecondsSince(start));
   std::fputs(run.summary.c_str(), stdout);

@@ -6,6 +6,9 @@
 #include <cstdio>
 #include <string>
 
+#ifdef ADIT_HAVE_RENDER
+#include "render/report.h"
+#endif
 #include "cli/commands.h"
 #include "run/runner.h"
 #include "run/scenario_yaml.h"
@@ -55,6 +58,16 @@ int RunRun(const RunArgs& args) {
     return 2;
   }
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+#ifdef ADIT_HAVE_RENDER
+  // DIR/report.md with its pictures (docs/render.md); after the timing, so the speed figure
+  // is the closed loop's alone. Not part of the golden comparison.
+  render::ReportRequest report = render::FindReportInputs(args.out_dir);
+  report.title = "adit run " + s.name + ", seed " + std::to_string(options.seed);
+  if (Status st = render::WriteMissionReport(report)) {
+    std::fprintf(stderr, "adit: %s\n", st->message.c_str());
+    return 2;
+  }
+#endif
   const run::RunFacts& f = result.value().facts;
   const double mission_s = UsToSeconds(f.end_us);
   std::printf("run %s (seed %llu): %s, final state %s after %.1f s and %.1f m; %lld frames; %s\n", s.name.c_str(),
