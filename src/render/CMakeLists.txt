@@ -33,5 +33,7 @@ if(ADIT_FUZZ)
     target_include_directories(${name}_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
     target_link_libraries(${name}_fuzz PRIVATE adit_render)
     target_link_options(${name}_fuzz PRIVATE -fsanitize=fuzzer)
+    # Next to fuzz/'s targets, where ci/test.sh runs every *_fuzz it finds.
+    set_target_properties(${name}_fuzz PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/fuzz)
   endforeach()
 endif()
