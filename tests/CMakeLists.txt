@@ -46,9 +46,11 @@ endif()
 if(ADIT_ROSBAG)
   add_test(NAME golden COMMAND bash ${PROJECT_SOURCE_DIR}/ci/golden.sh $<TARGET_FILE:adit>
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  # At -O0 the 1250 s Mathies mission takes minutes twice over; the Release builds (g++ and
-  # clang++) compare its bytes, and Debug still runs every other case.
+  # At -O0 a closed-loop scenario with the planner takes ~45 s a run, twice: the whole
+  # catalogue would be ~20 min of CI. The Release builds (g++ and clang++) pin every
+  # scenario's bytes; Debug shows -O0 agrees on the real logs and two planner scenarios.
   if(CMAKE_BUILD_TYPE STREQUAL "Debug")
-    set_tests_properties(golden PROPERTIES ENVIRONMENT "GOLDEN_SKIP=mathies")
+    set_tests_properties(golden PROPERTIES ENVIRONMENT
+      "GOLDEN_SKIP=mathies bruceton dead_end flooded_dip gas_pocket laser_dropout no_odometry rails roof_fall")
   endif()
 endif()
