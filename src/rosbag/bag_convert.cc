@@ -5,6 +5,8 @@
 #include <cmath>
 #include <map>
 
+#include "io/frame_validate.h"
+
 namespace adit {
 namespace {
 
@@ -58,7 +60,11 @@ std::optional<std::string> ConvertScan(const RosLaserScan& message, std::uint16_
     }
     scan->ranges_m[i] = range_m;
   }
-  return std::nullopt;
+  // Only what the frame checks accept leaves here (angles in range, 1..8192 beams), with
+  // their reason: the bag fuzzer found a message with angle_min -2.6e33 that converted.
+  SensorTable table;
+  table.sensors.push_back(SensorInfo{sensor_id, SensorKind::kLaserHorizontal, "scan", {}});
+  return CheckFrame(Frame{0, *scan}, table);
 }
 
 double YawOf(const RosQuaternion& q) {

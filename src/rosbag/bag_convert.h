@@ -19,8 +19,9 @@ TimeUs StampToUs(const BagTime& stamp);
 
 // REP-117: +inf ("nothing within range") -> range_max; -inf ("too close"), NaN
 // ("erroneous"), negative and below range_min (sensor_msgs/LaserScan: "should be
-// discarded") -> 0, adit's "no valid return". Returns why the message cannot be a scan
-// (range_max not positive and finite); the frame checks of io/frame_validate.h come after.
+// discarded") -> 0, adit's "no valid return". Returns why the message cannot be a scan:
+// range_max not positive and finite, or any reason of the frame checks (io/frame_validate.h:
+// angles out of range, no beams or too many), so a scan it returns always passes them.
 std::optional<std::string> ConvertScan(const RosLaserScan& message, std::uint16_t sensor_id, LaserScan* scan);
 
 // Yaw (rotation about z) of a quaternion, from its ZYX Euler angles; the quaternion need
