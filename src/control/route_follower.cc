@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "base/check.h"
 #include "control/command_limits.h"
@@ -31,21 +32,31 @@ double Distance(const Point2& a, const Point2& b) {
 
 // Step 3: keep breadcrumbs 0, 2, 4, ...; the start (index 0) always survives.
 void Thin(Route* route) {
+  route->wall_offset_m.resize(route->breadcrumbs.size(), std::numeric_limits<double>::quiet_NaN());
   std::size_t kept = 0;
   for (std::size_t i = 0; i < route->breadcrumbs.size(); i += 2) {
-    route->breadcrumbs[kept++] = route->breadcrumbs[i];
+    route->breadcrumbs[kept] = route->breadcrumbs[i];
+    route->wall_offset_m[kept] = route->wall_offset_m[i];
+    ++kept;
   }
   route->breadcrumbs.resize(kept);
+  route->wall_offset_m.resize(kept);
   route->spacing_m *= 2.0;
 }
 
 }  // namespace
 
-void RouteRecorder::Observe(const Pose2& T_odom_base, const RouteParams& params) {
+bool RouteRecorder::WouldRecord(const Pose2& T_odom_base) const {
+  return route_.breadcrumbs.empty() ||
+         Distance(Point2{T_odom_base.x_m, T_odom_base.y_m}, route_.breadcrumbs.back()) >= route_.spacing_m;
+}
+
+void RouteRecorder::Observe(const Pose2& T_odom_base, const RouteParams& params, double wall_offset_m) {
   const Point2 here{T_odom_base.x_m, T_odom_base.y_m};
   if (route_.breadcrumbs.empty()) {  // step 1
     route_.spacing_m = params.breadcrumb_spacing_m;
     route_.breadcrumbs.push_back(here);
+    route_.wall_offset_m.assign(1, wall_offset_m);
     return;
   }
   if (Distance(here, route_.breadcrumbs.back()) < route_.spacing_m) return;  // step 2
@@ -53,7 +64,9 @@ void RouteRecorder::Observe(const Pose2& T_odom_base, const RouteParams& params)
     Thin(&route_);
     if (Distance(here, route_.breadcrumbs.back()) < route_.spacing_m) return;
   }
+  route_.wall_offset_m.resize(route_.breadcrumbs.size(), std::numeric_limits<double>::quiet_NaN());
   route_.breadcrumbs.push_back(here);
+  route_.wall_offset_m.push_back(wall_offset_m);
   ADIT_CHECK(static_cast<std::int64_t>(route_.breadcrumbs.size()) <= params.breadcrumbs_max);
 }
 
@@ -61,6 +74,8 @@ RouteFollowResult FollowRouteBackwards(Route* route, const Pose2& T_odom_base,
                                        const VehicleParams& vehicle, const RouteParams& params) {
   RouteFollowResult result;  // command: speed 0, stop
   std::vector<Point2>& crumbs = route->breadcrumbs;
+  // A route built without offsets (tests, older callers) has none to retrace.
+  route->wall_offset_m.resize(crumbs.size(), std::numeric_limits<double>::quiet_NaN());
   if (crumbs.empty()) {
     result.reason = "no route recorded";
     return result;
@@ -69,8 +84,10 @@ RouteFollowResult FollowRouteBackwards(Route* route, const Pose2& T_odom_base,
   Point2 p = T_base_odom * crumbs.back();
   while (crumbs.size() > 1 && (std::hypot(p.x_m, p.y_m) < params.lookahead_m || p.x_m > 0.0)) {
     crumbs.pop_back();  // step 4
+    route->wall_offset_m.pop_back();
     p = T_base_odom * crumbs.back();
   }
+  result.target_wall_offset_m = route->wall_offset_m.back();
   result.breadcrumbs_left = crumbs.size();
   result.target_base = p;
   const double range_m = std::hypot(p.x_m, p.y_m);

@@ -4,6 +4,10 @@
 // RouteRecorder keeps breadcrumbs of the odometry pose while exploring:
 //   1. the first pose observed is breadcrumbs[0], the start;
 //   2. a new breadcrumb is added once the vehicle is spacing_m from the last one;
+//      With each breadcrumb goes the vehicle's offset across the drift from the side walls
+//      there (control/wall_centring.h; NaN when the walls were not both seen), so the
+//      retract can retrace where the planner put the vehicle -- beside a rail, round an
+//      obstacle -- rather than the middle, which odometry drift cannot shift;
 //   3. memory is bounded: at breadcrumbs_max, every second breadcrumb is dropped (the start
 //      is kept) and spacing_m doubles. So a route costs 1000 / breadcrumb_spacing_m crumbs
 //      per km (2000, 32 kB at 0.5 m) up to breadcrumbs_max * breadcrumb_spacing_m (4.1 km
@@ -27,6 +31,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -59,13 +64,18 @@ struct RouteParams {
 // Breadcrumbs in the odometry frame; breadcrumbs[0] is the start, the back the newest.
 struct Route {
   std::vector<Point2> breadcrumbs;
+  std::vector<double> wall_offset_m;  // per breadcrumb: left of the walls' centre line, or NaN
   double spacing_m = 0.0;  // current spacing (doubles on each thinning)
 };
 
 class RouteRecorder {
  public:
-  // Steps 1-3 for one odometry pose T_odom_base.
-  void Observe(const Pose2& T_odom_base, const RouteParams& params);
+  // Steps 1-3 for one odometry pose T_odom_base; wall_offset_m is NaN when not measured.
+  void Observe(const Pose2& T_odom_base, const RouteParams& params,
+               double wall_offset_m = std::numeric_limits<double>::quiet_NaN());
+  // True when Observe(T_odom_base) would add a breadcrumb: the caller measures the wall
+  // offset only then.
+  bool WouldRecord(const Pose2& T_odom_base) const;
   const Route& route() const { return route_; }
   Route& mutable_route() { return route_; }
 
@@ -78,6 +88,7 @@ struct RouteFollowResult {
   bool start_reached = false;
   std::size_t breadcrumbs_left = 0;
   Point2 target_base;         // the breadcrumb steered to, in the base frame
+  double target_wall_offset_m = std::numeric_limits<double>::quiet_NaN();  // recorded there
   std::string reason;         // why the speed is 0, when it is
 };
 

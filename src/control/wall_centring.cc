@@ -86,8 +86,9 @@ std::optional<WallCentring> MeasureWallCentring(const LaserScan& scan, const Mou
   return centring;
 }
 
-double ReverseCentringCurvature(const WallCentring& centring, const WallCentringParams& params) {
-  return -params.kp_per_m2 * centring.offset_m - params.kd_per_m * centring.corridor_yaw_rad;
+double ReverseCentringCurvature(const WallCentring& centring, const WallCentringParams& params,
+                                double target_offset_m) {
+  return -params.kp_per_m2 * (centring.offset_m - target_offset_m) - params.kd_per_m * centring.corridor_yaw_rad;
 }
 
 }  // namespace adit

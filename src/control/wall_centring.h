@@ -14,9 +14,11 @@
 //      two-sided measurement given: the centre is that half-width in from the one wall.
 //      Without it, the breadcrumbs -- drifted with the odometry -- would steer the vehicle
 //      into the corner where the missing wall resumes (Mathies, the cross-cut at 200 m).
-//   4. Reversing along the centre line (path_follower's law, backwards): curvature
-//      = -kp * offset - kd * corridor_yaw. Positive offset (left of centre) gives a negative
-//      curvature, which backwards turns the rear to the right.
+//   4. Reversing along a line parallel to the centre line, target_offset_m left of it (the
+//      offset recorded at that breadcrumb on the way in, control/route_follower.h; 0 when
+//      none was): curvature = -kp * (offset - target) - kd * corridor_yaw (path_follower's
+//      law, backwards). Left of the line gives a negative curvature, which backwards turns
+//      the rear to the right.
 #pragma once
 
 #include <cstdint>
@@ -68,7 +70,9 @@ std::optional<WallCentring> MeasureWallCentring(const LaserScan& scan, const Mou
                                                 const WallCentringParams& params,
                                                 std::optional<double> width_hint_m = std::nullopt);
 
-// Step 4: the curvature that reverses the vehicle onto the centre line.
-double ReverseCentringCurvature(const WallCentring& centring, const WallCentringParams& params);
+// Step 4: the curvature that reverses the vehicle onto the line target_offset_m left of the
+// centre line.
+double ReverseCentringCurvature(const WallCentring& centring, const WallCentringParams& params,
+                                double target_offset_m = 0.0);
 
 }  // namespace adit

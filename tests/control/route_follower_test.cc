@@ -143,3 +143,42 @@ TEST_CASE("RouteParams::IsValid") {
 
 }  // namespace
 }  // namespace adit
+
+namespace adit {
+namespace {
+
+TEST_CASE("Each breadcrumb keeps its wall offset, through thinning, and the retract is told it") {
+  RouteParams params;
+  params.breadcrumbs_max = 8;
+  RouteRecorder recorder;
+  // The offset is x / 10 at every pose: crumb x keeps x / 10 (NaN at 2.5, "not measured").
+  for (double x = 0.0; x <= 10.0; x += 0.125) {
+    recorder.Observe(Pose2{x, 0.0, 0.0}, params, x == 2.5 ? std::nan("") : x / 10.0);
+  }
+  const Route& route = recorder.route();
+  REQUIRE(Xs(route) == std::vector<double>{0.0, 2.0, 4.0, 6.0, 8.0, 10.0});
+  REQUIRE(route.wall_offset_m.size() == route.breadcrumbs.size());
+  for (std::size_t i = 0; i < route.breadcrumbs.size(); ++i) {
+    CHECK(route.wall_offset_m[i] == route.breadcrumbs[i].x_m / 10.0);
+  }
+  CHECK(recorder.WouldRecord(Pose2{12.0, 0.0, 0.0}));
+  CHECK_FALSE(recorder.WouldRecord(Pose2{11.0, 0.0, 0.0}));
+  // Reversing from x = 10: the crumbs within the lookahead go; the one steered to is 8.
+  Route copy = route;
+  const RouteFollowResult follow = FollowRouteBackwards(&copy, Pose2{10.0, 0.0, 0.0}, VehicleParams{}, params);
+  CHECK(follow.target_base.x_m == Approx(-2.0));
+  CHECK(follow.target_wall_offset_m == Approx(0.8));
+  CHECK(copy.wall_offset_m.size() == copy.breadcrumbs.size());
+}
+
+TEST_CASE("A route without offsets (built by hand) retraces none") {
+  Route route;
+  route.breadcrumbs = {{0.0, 0.0}, {1.0, 0.0}, {2.0, 0.0}, {3.0, 0.0}};
+  route.spacing_m = 1.0;
+  const RouteFollowResult follow = FollowRouteBackwards(&route, Pose2{3.0, 0.0, 0.0}, VehicleParams{}, RouteParams{});
+  CHECK(std::isnan(follow.target_wall_offset_m));
+  CHECK(route.wall_offset_m.size() == route.breadcrumbs.size());
+}
+
+}  // namespace
+}  // namespace adit

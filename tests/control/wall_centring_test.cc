@@ -76,3 +76,27 @@ TEST_CASE("wall centring: reversing with the law brings the vehicle onto the cen
   CHECK(std::abs(y) < 0.05);
   CHECK(std::abs(yaw) < 0.05);
 }
+
+namespace adit {
+namespace {
+
+TEST_CASE("Reversing onto a line beside the centre: the offset recorded on the way in") {
+  // As above, but the target is 0.4 m left of the centre (beside a rail, say).
+  double y = -0.3, yaw = 0.0;
+  const WallCentringParams params;
+  for (int i = 0; i < 400; ++i) {
+    WallCentring c;
+    c.offset_m = y;
+    c.corridor_yaw_rad = -yaw;
+    const double ds = -0.3 * 0.05;
+    yaw += ds * ReverseCentringCurvature(c, params, 0.4);
+    y += ds * std::sin(yaw);
+  }
+  CHECK(y == Approx(0.4).margin(0.05));
+  WallCentring on_line;
+  on_line.offset_m = 0.4;
+  CHECK(ReverseCentringCurvature(on_line, params, 0.4) == 0.0);
+}
+
+}  // namespace
+}  // namespace adit
