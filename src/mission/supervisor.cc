@@ -43,6 +43,7 @@ void ChangeTo(Step& st, S to, TransitionId id, std::string reason) {
   if (to == S::kScan) {
     st.s.scan_start_us = st.obs.time_us;
     st.s.tilt_frames = 0;
+    st.s.tilt_direction = 0;
   }
 }
 
@@ -93,6 +94,33 @@ void UpdateGas(Step& st) {
     }
   }
 }
+// T13's count: one stroke of the tilt unit, monotonic within tilt_tolerance_rad and without
+// a jump of more than 4 line spacings of a minimal sweep (4 (max - min) / tilt_frames_min:
+// 8 deg at the defaults, 16 dropped lines of the simulator's). A frame that turns back or
+// jumps starts a new stroke: the last lines of the sweep before (still arriving when a new
+// scan begins) and the first of the next one would otherwise add up to "both ends reached"
+// after a few lines (narrow_passage: 45 frames in 0.6 s, a map that was mostly unknown, a
+// false block).
+void CountTiltFrame(Step& st) {
+  const double tilt = st.obs.tilt_rad;
+  SupervisorState& s = st.s;
+  const double jump_rad_max =
+      4.0 * (st.p.tilt_rad_max - st.p.tilt_rad_min) / static_cast<double>(std::max<std::int64_t>(1, st.p.tilt_frames_min));
+  if (s.tilt_frames > 0) {
+    const double d = tilt - s.tilt_rad_last;
+    if (s.tilt_direction == 0 && std::abs(d) > st.p.tilt_tolerance_rad) s.tilt_direction = d > 0.0 ? 1 : -1;
+    if (std::abs(d) > jump_rad_max || (s.tilt_direction != 0 && d * s.tilt_direction < -st.p.tilt_tolerance_rad)) {
+      s.tilt_frames = 0;  // turned back: a new stroke
+      s.tilt_direction = 0;
+    }
+  }
+  if (s.tilt_frames == 0) s.tilt_rad_seen_min = s.tilt_rad_seen_max = tilt;
+  s.tilt_rad_seen_min = std::min(s.tilt_rad_seen_min, tilt);
+  s.tilt_rad_seen_max = std::max(s.tilt_rad_seen_max, tilt);
+  s.tilt_rad_last = tilt;
+  ++s.tilt_frames;
+}
+
 
 void UpdateLaserAndTilt(Step& st) {
   const TimeUs now = st.obs.time_us;
@@ -101,13 +129,7 @@ void UpdateLaserAndTilt(Step& st) {
     st.s.laser_frames_in_row = in_row ? st.s.laser_frames_in_row + 1 : 1;
     st.s.laser_us = now;
   }
-  if (st.obs.tilt_frame && st.s.state == S::kScan) {
-    const double tilt = st.obs.tilt_rad;
-    if (st.s.tilt_frames == 0) st.s.tilt_rad_seen_min = st.s.tilt_rad_seen_max = tilt;
-    st.s.tilt_rad_seen_min = std::min(st.s.tilt_rad_seen_min, tilt);
-    st.s.tilt_rad_seen_max = std::max(st.s.tilt_rad_seen_max, tilt);
-    ++st.s.tilt_frames;
-  }
+  if (st.obs.tilt_frame && st.s.state == S::kScan) CountTiltFrame(st);
   if (Started(st.s.state) && !st.s.start_pose && st.obs.pose) st.s.start_pose = st.obs.pose;
 }
 

@@ -85,6 +85,8 @@ struct SupervisorState {
   std::int64_t tilt_frames = 0;      // tilt frames seen in the current scan
   double tilt_rad_seen_min = 0.0;    // tilt range covered in the current scan
   double tilt_rad_seen_max = 0.0;    // (valid when tilt_frames > 0)
+  double tilt_rad_last = 0.0;        // the latest tilt frame's tilt in this stroke
+  int tilt_direction = 0;            // +1 rising, -1 falling, 0 not yet known
 
   std::optional<TimeUs> next_heartbeat_us;  // nullopt: the first step is due
 };

@@ -321,5 +321,31 @@ TEST_CASE("T15 by the route: the route follower at the first breadcrumb exits th
   CHECK(out.changes[0].reason == "the route back reached its first breadcrumb");
 }
 
+
+TEST_CASE("T13 counts one stroke: the previous sweep's last lines and a jump start it again") {
+  Harness h;
+  EnterScan(h);
+  // The last two lines of the sweep before, still arriving, then a new sweep from the other
+  // end: 45 frames in all would reach both ends, but they are two strokes.
+  h.Tilt(0.7792, 50'000);
+  h.Tilt(0.7854, 50'000);
+  CHECK(Sweep(h, 43, -0.7854, -0.5).changes.empty());
+  CHECK(h.mission_state() == S::kScan);
+  CHECK(h.state().tilt_frames == 43);  // counted from the jump
+  // A whole stroke on from there completes it.
+  const SupervisorOutput out = Sweep(h, 45, -0.49, 0.7854);
+  ExpectChange(out, S::kScan, S::kExplore, T::kT13ScanComplete,
+               "tilt sweep complete: 88 of 45 tilt frames, tilt -0.79 .. 0.79 rad");
+}
+
+TEST_CASE("T13 stroke: turning back by more than the tolerance starts a new stroke") {
+  Harness h;
+  EnterScan(h);
+  Sweep(h, 30, -0.7854, 0.0);
+  Sweep(h, 30, -0.02, -0.7854);  // back down: a new stroke from -0.02
+  CHECK(h.state().tilt_frames == 30);
+  CHECK(h.mission_state() == S::kScan);
+}
+
 }  // namespace
 }  // namespace adit
