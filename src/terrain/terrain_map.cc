@@ -43,6 +43,7 @@ void FillCell(int ix, int iy, const Bins& bins, const std::vector<double>& cell_
   for (int y = y0; y <= y1; ++y) {
     for (int x = x0; x <= x1; ++x) z_low = std::min(z_low, cell_z_min[grid->Index(x, y)]);
   }
+  if (!std::isfinite(z_low)) return;  // step 4: no floor in the region, only roof: unknown
   const double roof_cut = z_low + vehicle.height_m + params.height_margin_m;
   const double ground_cut = z_low + params.step_m_max;
   double z_high = z_low;
@@ -116,6 +117,7 @@ bool TerrainParams::IsValid(std::string* why) const {
   if (!(height_margin_m >= 0 && height_margin_m <= 5)) return fail("terrain.height_margin_m must be in [0, 5]");
   if (!(step_m_max > 0 && step_m_max <= 5)) return fail("terrain.step_m_max must be in (0, 5]");
   if (!(cost_max >= 1 && cost_max <= 1000)) return fail("terrain.cost_max must be in [1, 1000]");
+  if (!(floor_z_m_max > -100 && floor_z_m_max < 100)) return fail("terrain.floor_z_m_max must be in (-100, 100)");
   if (!(fill_neighbours_min >= 0 && fill_neighbours_min <= 8)) return fail("terrain.fill_neighbours_min must be in [0, 8]");
   return true;
 }
@@ -136,7 +138,9 @@ Outcome<TerrainMap> BuildTerrainMap(const std::vector<Point3>& points_map, const
   if (map.points_used == 0) return Error{"terrain map: no point of the sweep falls inside the map"};
   std::vector<double> cell_z_min(map.cells.size(), std::numeric_limits<double>::infinity());
   for (std::size_t c = 0; c < map.cells.size(); ++c) {
-    for (std::int64_t k = bins.begin[c]; k < bins.begin[c + 1]; ++k) cell_z_min[c] = std::min(cell_z_min[c], bins.z_m[k]);
+    for (std::int64_t k = bins.begin[c]; k < bins.begin[c + 1]; ++k) {
+      if (bins.z_m[k] <= params.floor_z_m_max) cell_z_min[c] = std::min(cell_z_min[c], bins.z_m[k]);  // step 4
+    }
     map.cells[c].points = static_cast<std::int32_t>(bins.begin[c + 1] - bins.begin[c]);
   }
   // Steps 3-5, cell by cell; a cell without points of its own stays unknown unless step 6

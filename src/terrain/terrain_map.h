@@ -7,7 +7,10 @@
 //   3. For each cell with points, its region is the cell and its region_radius_cells
 //      neighbours each way; regions of neighbouring cells overlap, so a rail or step that
 //      falls on a cell border (or fills a cell exactly) still shows in some region.
-//   4. Per region: z_low = the lowest z; z_high = the highest z with z - z_low <= vehicle
+//   4. Per region: z_low = the lowest z at or below floor_z_m_max (higher points are roof
+//      or wall seen from below: over water that returns nothing the tilt laser sees only the
+//      roof, and a roof-only cell taken as floor was "flat" -- flooded_dip drove in);
+//      no such point: the cell stays unknown; z_high = the highest z with z - z_low <= vehicle
 //      height + height_margin_m (points above that are a roof); ruggedness = z_high - z_low;
 //      clearance = (lowest z more than step_m_max above z_low) - z_low, +inf when none.
 //      A neighbour's points count only up to z_low + step_m_max: the overlap is there for
@@ -56,6 +59,7 @@ struct TerrainParams {
   double step_m_max = 0.2;           // highest step the wheels climb (Groundhog's ~0.35 m wheels)
   std::int64_t cost_max = 100;       // cost of a cell at ruggedness step_m_max (step 5)
   std::int64_t cells_max = 4'000'000;  // bounds the grid (2000 x 2000)
+  double floor_z_m_max = 0.8;        // step 4: map z; the vehicle stands at 0 (8 % up over the 10 m half-map)
   std::int64_t fill_neighbours_min = 3;  // step 6: the cells of a 2-cell stripe have 3; 0 turns it off
 
   template <class V>
@@ -70,6 +74,7 @@ struct TerrainParams {
     v.Field("step_m_max", step_m_max, "m", "largest ruggedness the wheels climb");
     v.Field("cost_max", cost_max, "", "cost of a cell at ruggedness step_m_max");
     v.Field("cells_max", cells_max, "", "largest grid built, in cells");
+    v.Field("floor_z_m_max", floor_z_m_max, "m", "no floor higher than this (map z, the vehicle at 0): higher points are roof");
     v.Field("fill_neighbours_min", fill_neighbours_min, "", "an empty cell with this many measured neighbours is measured by its region (0: off)");
   }
   bool IsValid(std::string* why) const;
