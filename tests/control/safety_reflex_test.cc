@@ -5,6 +5,8 @@
 // |y| <= 0.75 m; backwards it is x in [-1.65, -1.00] m.
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 #include "control/safety_reflex.h"
 
 namespace adit {
@@ -96,6 +98,32 @@ TEST_CASE("ReflexParams::IsValid rejects negative margins") {
   params.side_margin_m = -0.1;
   CHECK_FALSE(params.IsValid(&why));
   CHECK(why == "reflex.side_margin_m must be in [0, 5]");
+}
+
+}  // namespace
+}  // namespace adit
+
+namespace adit {
+namespace {
+
+TEST_CASE("The envelope follows the commanded arc") {
+  Command turning_right;
+  turning_right.speed_mps = 0.5;
+  turning_right.curvature_inv_m = -0.5;  // a 2 m radius to the right
+  turning_right.stop = false;
+  // Straight ahead of the left front corner (inside the straight box): off the arc, which
+  // has turned 0.3 m to the right by then.
+  CHECK_FALSE(ApplySafetyReflex(turning_right, {{1.2, 0.62}}, VehicleParams{}, ReflexParams{}).fired);
+  // On the arc 0.2 m past the bumper: (2 sin(0.6), -2 (1 - cos(0.6))) is 1.2 m along it.
+  const ReflexResult on = ApplySafetyReflex(turning_right, {{2.0 * std::sin(0.6), -2.0 * (1.0 - std::cos(0.6))}},
+                                            VehicleParams{}, ReflexParams{});
+  CHECK(on.fired);
+  CHECK(on.gap_m == Approx(0.2));
+  // Backwards the same circle: behind and to the right is where it goes.
+  turning_right.speed_mps = -0.5;
+  CHECK(ApplySafetyReflex(turning_right, {{-2.0 * std::sin(0.6), -2.0 * (1.0 - std::cos(0.6))}}, VehicleParams{},
+                          ReflexParams{}).fired);
+  CHECK_FALSE(ApplySafetyReflex(turning_right, {{-1.2, 0.62}}, VehicleParams{}, ReflexParams{}).fired);
 }
 
 }  // namespace
