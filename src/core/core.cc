@@ -1,6 +1,7 @@
 #include "core/core.h"
 
 #include <cmath>
+#include <limits>
 #include <variant>
 
 #include "base/check.h"
@@ -141,6 +142,15 @@ void Core::AfterDecision(const Observation& obs, SupervisorOutput* decision, Ste
   }
 }
 
+// A sweep this far from the previous one sees the previous one's blind band.
+constexpr double kSweepMovedM = 1.0;
+
+// Plan, reflex stop, sweep, the same plan: without a count the vehicle would do that until the
+// time limit (narrow_passage). kReflexStopsMax stops on a path within kReflexRadiusM make
+// the next plan fail, and explore blocks with the reason.
+constexpr double kReflexRadiusM = 0.5;
+constexpr int kReflexStopsMax = 3;
+
 void Core::PlanAfterSweep(const Observation& obs, SupervisorOutput* decision, StepOutput* out) {
   const std::optional<Pose2> pose = CurrentPose();
   if (!pose) return;  // explore falls back on the widest gap
@@ -148,12 +158,33 @@ void Core::PlanAfterSweep(const Observation& obs, SupervisorOutput* decision, St
       nav::EstimateCorridorYaw(route_.route().breadcrumbs, params_.nav.corridor).value_or(pose->yaw_rad);
   nav::PlanRequest request;
   request.sweep = &sweep_.points();
-  request.previous_sweep = have_previous_sweep_ ? &previous_sweep_ : nullptr;
+  // The previous sweep fills what this one cannot see (under the vehicle, the blind band
+  // ahead of the bumper) only if it was taken elsewhere: after a reflex stop the vehicle
+  // sweeps again where it stands, and two sweeps from one place leave the band unknown.
+  const bool moved = have_previous_sweep_ && std::hypot(pose->x_m - previous_sweep_pose_.x_m,
+                                                        pose->y_m - previous_sweep_pose_.y_m) >= kSweepMovedM;
+  const std::vector<terrain::Point3>* filler = nullptr;
+  if (have_previous_sweep_ && moved) filler = &previous_sweep_;
+  if (have_previous_sweep_ && !moved && have_older_sweep_) filler = &older_sweep_;
+  request.previous_sweep = filler;
   request.T_odom_base = *pose;
   request.corridor_yaw_rad = corridor_yaw_rad;
-  const nav::NavPlan plan = nav::PlanAhead(request, params_.nav, params_.vehicle, astar_workspace_.get());
+  nav::NavPlan plan;
+  if (reflex_stops_here_ >= kReflexStopsMax) {
+    plan.why = "reflex stops: " + std::to_string(reflex_stops_here_) + " on the planned path within " +
+               Fixed2(kReflexRadiusM) + " m; the path cannot be followed here";
+    reflex_stops_here_ = 0;
+    reflex_anchor_.reset();
+  } else {
+    plan = nav::PlanAhead(request, params_.nav, params_.vehicle, astar_workspace_.get());
+  }
   if (!sweep_.points().empty()) {
+    if (have_previous_sweep_ && moved) {
+      older_sweep_ = std::move(previous_sweep_);
+      have_older_sweep_ = true;
+    }
     previous_sweep_ = sweep_.points();
+    previous_sweep_pose_ = *pose;
     have_previous_sweep_ = true;
   }
   const std::string figures = std::to_string(plan.points) + " points, " + std::to_string(plan.expansions) +
@@ -170,9 +201,18 @@ void Core::PlanAfterSweep(const Observation& obs, SupervisorOutput* decision, St
   BlockOnTerrain(supervisor_, obs, plan.why, decision);
 }
 
+// Where the vehicle is across the drift, from both side walls, when a breadcrumb is due: the
+// retract comes back along the same line relative to the walls (control/route_follower.h).
+double Core::WallOffsetForBreadcrumb(const Pose2& pose) const {
+  const double none = std::numeric_limits<double>::quiet_NaN();
+  if (!params_.wall_centring.enabled || !last_horizontal_scan_ || !route_.WouldRecord(pose)) return none;
+  const auto centring = MeasureWallCentring(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring);
+  return centring ? centring->offset_m : none;
+}
+
 Command Core::Explore() {
   const std::optional<Pose2> pose = CurrentPose();
-  if (pose) route_.Observe(*pose, params_.route);
+  if (pose) route_.Observe(*pose, params_.route, WallOffsetForBreadcrumb(*pose));
   if (nav_available_ && pose) {
     if (!path_active_) return Command{};  // stand still: the supervisor asks for a sweep (T12)
     const nav::PathFollowResult follow = nav::FollowPath(&path_, *pose, params_.vehicle, params_.nav.follower);
@@ -199,7 +239,8 @@ Command Core::Behave(MissionState state) {
       if (const auto centring = MeasureWallCentring(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring,
                                                     corridor_width_m_)) {
         if (!centring->one_sided) corridor_width_m_ = centring->width_m;
-        const double curvature_inv_m = ReverseCentringCurvature(*centring, params_.wall_centring);
+        const double target_m = std::isfinite(follow.target_wall_offset_m) ? follow.target_wall_offset_m : 0.0;
+        const double curvature_inv_m = ReverseCentringCurvature(*centring, params_.wall_centring, target_m);
         follow.command.curvature_inv_m = curvature_inv_m;
         follow.command.speed_mps = -params_.route.retract_speed_mps /
                                    (1.0 + params_.route.turn_slowdown_m * std::abs(curvature_inv_m));
@@ -208,6 +249,18 @@ Command Core::Behave(MissionState state) {
     return follow.command;
   }
   return Command{};  // idle, scan, blocked, exited, aborted: stand still
+}
+
+void Core::CountReflexStop() {
+  const std::optional<Pose2> pose = CurrentPose();
+  if (!pose) return;
+  const Point2 here{pose->x_m, pose->y_m};
+  if (reflex_anchor_ && std::hypot(here.x_m - reflex_anchor_->x_m, here.y_m - reflex_anchor_->y_m) <= kReflexRadiusM) {
+    ++reflex_stops_here_;
+  } else {
+    reflex_anchor_ = here;
+    reflex_stops_here_ = 1;
+  }
 }
 
 Command Core::Limit(const Command& desired, StepOutput* out) {
@@ -220,6 +273,7 @@ Command Core::Limit(const Command& desired, StepOutput* out) {
     if (reflex.fired && path_active_) {
       path_active_ = false;
       path_wanted_ = "reflex stop on the path: " + reflex.reason;
+      CountReflexStop();
     }
     reflex_active_ = reflex.fired;
     command = reflex.command;

@@ -61,6 +61,8 @@ class Core {
   void PlanAfterSweep(const Observation& obs, SupervisorOutput* decision, StepOutput* out);
   Command Behave(MissionState state);
   Command Explore();
+  double WallOffsetForBreadcrumb(const Pose2& pose) const;
+  void CountReflexStop();
   Command Limit(const Command& desired, StepOutput* out);
 
   CoreParams params_;
@@ -82,6 +84,11 @@ class Core {
   nav::SweepCloud sweep_;                       // the sweep being taken (scan)
   std::vector<terrain::Point3> previous_sweep_; // the last finished sweep's points
   bool have_previous_sweep_ = false;
+  Pose2 previous_sweep_pose_;                    // where it was taken
+  std::optional<Point2> reflex_anchor_;          // where the latest run of reflex stops began
+  int reflex_stops_here_ = 0;                    // reflex stops on a path within kReflexRadiusM of it
+  std::vector<terrain::Point3> older_sweep_;     // the one before, taken elsewhere
+  bool have_older_sweep_ = false;
   nav::FollowedPath path_;
   bool path_active_ = false;                    // explore has a path to follow
   std::string path_wanted_ = "no plan yet";     // why not, when !path_active_

@@ -48,6 +48,31 @@ void MarkKnownUnderVehicle(const Pose2& T_odom_base, bool first_sweep, const Nav
   }
 }
 
+// Step 1's merge: this sweep's points, and the previous sweep's only in cells this one did not
+// measure (under and just ahead of the vehicle, shadows). Odometry turns by up to ~0.01 rad
+// between two sweeps 5 m apart, which moves the previous sweep's walls 5-10 cm sideways at
+// the range where both see them: merged everywhere, a wall would smear into the next cell,
+// and in a 1.5 m passage with one free cell a side that is the difference between a path and
+// none (narrow_passage).
+std::vector<terrain::Point3> MergeSweeps(const std::vector<terrain::Point3>& sweep,
+                                         const std::vector<terrain::Point3>* previous_sweep,
+                                         const terrain::TerrainParams& terrain_params) {
+  std::vector<terrain::Point3> points = sweep;
+  if (previous_sweep == nullptr) return points;
+  const double cell_m = terrain_params.cell_m;
+  const int width = static_cast<int>(std::lround(terrain_params.size_x_m / cell_m));
+  const int height = static_cast<int>(std::lround(terrain_params.size_y_m / cell_m));
+  terrain::Grid2<char> seen(width, height, cell_m, terrain_params.origin_x_m, terrain_params.origin_y_m, 0);
+  int ix = 0, iy = 0;
+  for (const terrain::Point3& p : sweep) {
+    if (seen.CellOf(p.x_m, p.y_m, &ix, &iy)) seen.At(ix, iy) = 1;
+  }
+  for (const terrain::Point3& p : *previous_sweep) {
+    if (seen.CellOf(p.x_m, p.y_m, &ix, &iy) && seen.At(ix, iy) == 0) points.push_back(p);
+  }
+  return points;
+}
+
 bool Traversable(const terrain::TerrainMap& map, double x_m, double y_m) {
   int ix = 0, iy = 0;
   return map.cells.CellOf(x_m, y_m, &ix, &iy) && map.cells.At(ix, iy).state == terrain::CellState::kTraversable;
@@ -168,11 +193,7 @@ NavPlan PlanWithMargin(const PlanRequest& request, const NavigatorParams& params
   const double cell_m = terrain_params.cell_m;
   terrain_params.origin_x_m = std::floor((pose.x_m - 0.5 * terrain_params.size_x_m) / cell_m) * cell_m;
   terrain_params.origin_y_m = std::floor((pose.y_m - 0.5 * terrain_params.size_y_m) / cell_m) * cell_m;
-  std::vector<terrain::Point3> points;
-  const std::size_t previous_size = request.previous_sweep ? request.previous_sweep->size() : 0;
-  points.reserve(request.sweep->size() + previous_size);
-  points.insert(points.end(), request.sweep->begin(), request.sweep->end());
-  if (request.previous_sweep) points.insert(points.end(), request.previous_sweep->begin(), request.previous_sweep->end());
+  const std::vector<terrain::Point3> points = MergeSweeps(*request.sweep, request.previous_sweep, terrain_params);
   if (request.sweep->empty()) return Fail(plan, "the sweep has no points");
   Outcome<terrain::TerrainMap> map = terrain::BuildTerrainMap(points, terrain_params, real_vehicle);
   if (!map.ok()) return Fail(plan, "the sweep is unusable: " + map.error().message);

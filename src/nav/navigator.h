@@ -5,7 +5,8 @@
 //      to the cell grid, over the points of this sweep and of the previous one. The previous
 //      sweep sees what this one cannot: the floor under the vehicle and the blind band
 //      between the bumper and the first floor return of the steepest tilt line (0.9 m
-//      ahead of a laser 0.9 m up at 45 deg).
+//      ahead of a laser 0.9 m up at 45 deg). Its points count only in cells this sweep has
+//      none in: odometry's heading drift between the two would smear every wall both see.
 //   2. Cells under the vehicle's footprint at its pose that are still unknown become
 //      traversable at cost 0: the vehicle stands on them. On the first sweep of a mission
 //      (no previous one) the planned footprint of step 3 (with its stand-off at both ends)

@@ -104,3 +104,22 @@ TEST_CASE("navigator: the stand-off keeps the path's end length_margin_m short o
     CHECK(plan.why.find("no_goal_reachable") != std::string::npos);
   }
 }
+
+TEST_CASE("navigator: the previous sweep fills only cells this sweep did not measure") {
+  // This sweep sees the corridor from the blind band on; the previous one (odometry turned
+  // between them) has a wall 0.5 m inside the true one, across the whole corridor ahead --
+  // where this sweep saw floor it is ignored, so the path is still there.
+  const std::vector<Point3> sweep = Corridor(1.8, 10.0);
+  std::vector<Point3> previous = Corridor(-6.0, 1.8);
+  for (double x = 2.0; x < 10.0; x += 0.05) {
+    for (double y = -2.0; y <= 2.0; y += 0.05) {
+      for (double z = 0.0; z <= 2.0; z += 0.25) previous.push_back({x, y, z});  // a wall of points everywhere ahead
+    }
+  }
+  const nav::NavPlan plan = Plan(sweep, &previous);
+  REQUIRE(plan.ok);
+  CHECK(plan.path.back().x_m == Approx(5.0).margin(0.6));
+  // Where this sweep has nothing (behind the vehicle), the previous sweep's points count.
+  const std::vector<Point3> wall_behind_only = Corridor(-6.0, 1.8);
+  CHECK(Plan(sweep, &wall_behind_only).ok);
+}
