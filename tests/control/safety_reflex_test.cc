@@ -1,8 +1,9 @@
 // Tests of the safety reflex (control/safety_reflex.h) with hand-placed returns around the
-// Groundhog defaults: 2 m long, 1.2 m wide, latency 0.2 s, braking 0.5 m/s^2, margins 0.15 m
+// Groundhog defaults: 2 m long, 1.2 m wide, latency 0.2 s, braking 0.5 m/s^2, margins 0.10 m
 // (side) and 0.30 m (front). At 0.5 m/s the stopping length is
-// 0.5 * 0.2 + 0.5^2 / (2 * 0.5) + 0.3 = 0.65 m, so the envelope ahead is x in [1.00, 1.65] m,
-// |y| <= 0.75 m; backwards it is x in [-1.65, -1.00] m.
+// 0.5 * 0.2 + 0.5^2 / (2 * 0.5) + 0.3 = 0.65 m, so driving straight the envelope ahead is
+// x in [1.00, 1.65] m, |y| <= 0.70 m; backwards it is x in [-1.65, -1.00] m. The last case
+// drives an arc.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -15,7 +16,7 @@ namespace {
 Command Drive(double speed_mps) {
   Command command;
   command.speed_mps = speed_mps;
-  command.curvature_inv_m = 0.1;
+  command.curvature_inv_m = 1e-7;  // below the straight-line threshold (1e-6 1/m); passed through
   command.stop = false;
   return command;
 }
@@ -36,7 +37,7 @@ TEST_CASE("An obstacle just inside the envelope stops the vehicle") {
   CHECK(result.fired);
   CHECK(result.command.speed_mps == 0.0);
   CHECK(result.command.stop);
-  CHECK(result.command.curvature_inv_m == 0.1);  // only the speed is the reflex's business
+  CHECK(result.command.curvature_inv_m == 1e-7);  // only the speed is the reflex's business
   CHECK(result.gap_m == Approx(0.64));
   CHECK(result.reason ==
         "return 0.64 m ahead of the front (y 0.00 m), inside the 0.65 m stopping envelope at "
@@ -62,10 +63,10 @@ TEST_CASE("Behind the vehicle is ignored driving forwards, and stops it reversin
   CHECK_FALSE(Reflex(-0.5, {{1.2, 0.0}}).fired);  // ahead of the front while reversing
 }
 
-TEST_CASE("Side clearance: half width 0.6 m plus 0.15 m margin") {
-  CHECK(Reflex(0.5, {{1.3, 0.74}}).fired);
-  CHECK(Reflex(0.5, {{1.3, -0.74}}).fired);
-  CHECK_FALSE(Reflex(0.5, {{1.3, 0.76}}).fired);
+TEST_CASE("Side clearance: half width 0.6 m plus 0.10 m margin") {
+  CHECK(Reflex(0.5, {{1.3, 0.69}}).fired);
+  CHECK(Reflex(0.5, {{1.3, -0.69}}).fired);
+  CHECK_FALSE(Reflex(0.5, {{1.3, 0.71}}).fired);
   CHECK_FALSE(Reflex(0.5, {{0.5, 0.65}}).fired);  // beside the body, not ahead of it
 }
 

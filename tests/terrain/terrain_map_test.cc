@@ -193,7 +193,7 @@ TEST_CASE("terrain params: defaults are valid, every field is described, bad val
   TerrainParams params;
   std::string why;
   CHECK(params.IsValid(&why));
-  CHECK(DescribeParams(params, "terrain").fields.size() == 11);
+  CHECK(DescribeParams(params, "terrain").fields.size() == 12);
   params.step_m_max = 0.0;
   CHECK_FALSE(params.IsValid(&why));
   CHECK(why.find("step_m_max") != std::string::npos);
@@ -201,6 +201,23 @@ TEST_CASE("terrain params: defaults are valid, every field is described, bad val
   params.size_x_m = 3000.0;  // 30 000 x 200 cells
   CHECK_FALSE(params.IsValid(&why));
   CHECK(why.find("cells_max") != std::string::npos);
+}
+
+TEST_CASE("step 4: a region whose only points are above floor_z_m_max has no floor: unknown") {
+  // A pool 1 m wide (x in [2.0, 3.0)) that returns nothing: over it only the roof at 2.0 m
+  // is seen. Beside it the floor at 0 and the same roof.
+  TerrainParams params = SmallMap();
+  std::vector<Point3> points = Sample([](double x, double) { return (x >= 2.0 && x < 3.0) ? std::nan("") : 0.0; });
+  const std::vector<Point3> roof = Sample([](double, double) { return 2.0; });
+  points.insert(points.end(), roof.begin(), roof.end());
+  const TerrainMap map = Build(points, params);
+  CHECK(map.cells.At(25, 20).state == CellState::kUnknown);  // mid-pool: roof only
+  CHECK(map.cells.At(25, 20).points > 0);
+  CHECK(map.cells.At(10, 20).state == CellState::kTraversable);
+  CHECK(map.cells.At(10, 20).z_low_m == 0.0);
+  // With the rule off (a limit above the roof) the roof is taken as a flat floor: the bug.
+  params.floor_z_m_max = 3.0;
+  CHECK(Build(points, params).cells.At(25, 20).state == CellState::kTraversable);
 }
 
 }  // namespace adit::terrain
