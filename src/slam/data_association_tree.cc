@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <queue>
 #include <utility>
 
 #include <Eigen/Cholesky>
+#include <Eigen/LU>  // 3x3 inverse
 
 #include "base/check.h"
 #include "base/pose2.h"
@@ -34,6 +37,60 @@ std::string EdgeProblem(const GraphEdge& edge, std::int64_t vertices) {
 
 }  // namespace
 
+double GateChi2LowerBound(const PoseGraph& graph, const GraphEdge& edge) {
+  const auto n = static_cast<std::int64_t>(graph.vertices.size());
+  ADIT_CHECK(edge.from >= 0 && edge.from < n && edge.to >= 0 && edge.to < n);
+  std::vector<std::vector<std::int64_t>> incident(static_cast<std::size_t>(n));  // edge indices, in order
+  for (std::size_t i = 0; i < graph.edges.size(); ++i) {
+    incident[graph.edges[i].from].push_back(static_cast<std::int64_t>(i));
+    incident[graph.edges[i].to].push_back(static_cast<std::int64_t>(i));
+  }
+  const auto pose = [&graph](std::int64_t v) -> const GraphPose& { return graph.vertices[v].T_world_vertex; };
+  // Dijkstra from edge.from on trace(P); ties by vertex index (the queue's pair order).
+  std::vector<Matrix3> covariance(static_cast<std::size_t>(n), Matrix3::Zero());
+  std::vector<double> cost(static_cast<std::size_t>(n), std::numeric_limits<double>::infinity());
+  std::vector<bool> settled(static_cast<std::size_t>(n), false);
+  using Entry = std::pair<double, std::int64_t>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
+  cost[edge.from] = 0.0;
+  queue.emplace(0.0, edge.from);
+  while (!queue.empty()) {
+    const std::int64_t u = queue.top().second;
+    queue.pop();
+    if (settled[u]) continue;
+    settled[u] = true;
+    if (u == edge.to) break;
+    for (const std::int64_t i : incident[u]) {
+      const GraphEdge& e = graph.edges[i];
+      const std::int64_t w = e.from == u ? e.to : e.from;
+      if (settled[w] || w == u) continue;
+      // Linearised: 0 = J_from d_from + J_to d_to + noise, noise ~ N(0, Omega^-1); solve
+      // for w's deviation given u's.
+      EdgeJacobians jacobians;
+      EdgeResidual(pose(e.from), pose(e.to), e, &jacobians);
+      const Matrix3& J_u = e.from == u ? jacobians.J_residual_pose_a : jacobians.J_residual_pose_b;
+      const Matrix3& J_w = e.from == u ? jacobians.J_residual_pose_b : jacobians.J_residual_pose_a;
+      const Matrix3 J_w_inverse = J_w.inverse();
+      const Matrix3 inner = J_u * covariance[u] * J_u.transpose() + e.information.inverse();
+      const Matrix3 P_w = J_w_inverse * inner * J_w_inverse.transpose();
+      const double trace = P_w.trace();
+      if (!(trace < cost[w])) continue;
+      cost[w] = trace;
+      covariance[w] = 0.5 * (P_w + P_w.transpose());
+      queue.emplace(trace, w);
+    }
+  }
+  if (!settled[edge.to]) return 0.0;
+  EdgeJacobians jacobians;
+  const Vector3 residual = EdgeResidual(pose(edge.from), pose(edge.to), edge, &jacobians);
+  const Matrix3& J_b = jacobians.J_residual_pose_b;
+  const Matrix3 innovation = J_b * covariance[edge.to] * J_b.transpose() + edge.information.inverse();
+  const Eigen::LDLT<Matrix3> ldlt(innovation);
+  if (ldlt.info() != Eigen::Success) return 0.0;
+  const double bound = residual.dot(ldlt.solve(residual));
+  return std::isfinite(bound) && bound > 0.0 ? bound : 0.0;
+}
+
 OptimizerParams DataAssociationParams::WarmOptimizerParams() {
   OptimizerParams params;
   params.iterations_max = 10;
@@ -55,6 +112,7 @@ bool DataAssociationParams::IsValid(std::string* why) const {
   if (expansions_max < 0) return fail("expansions_max must be >= 0");
   if (lm_iterations_max < 0) return fail("lm_iterations_max must be >= 0");
   if (!(lazy_solve_chi2 >= 0.0) || !std::isfinite(lazy_solve_chi2)) return fail("lazy_solve_chi2 must be finite and >= 0");
+  if (!(gate_scale >= 0.0 && gate_scale <= 1.0)) return fail("gate_scale must be in [0, 1]");
   std::string optimizer_why;
   if (!optimizer.IsValid(&optimizer_why)) {
     if (why != nullptr) *why = "optimizer: " + optimizer_why;
@@ -198,11 +256,29 @@ std::vector<std::int64_t> DataAssociationTree::EvaluateChildren(std::int64_t par
     lower.push_back(parent_l - 0.5 * chi2_e[a] + alternatives[a].match_log_prob);
     upper.push_back(parent_l + alternatives[a].match_log_prob);
   }
-  std::int64_t certain = -1;
-  for (std::size_t c = 0; c < lower.size() && certain < 0; ++c) {
-    bool beats_all = true;
-    for (std::size_t o = 0; o < upper.size(); ++o) beats_all = beats_all && (o == c || lower[c] > upper[o]);
-    if (beats_all) certain = static_cast<std::int64_t>(c);
+  const auto find_certain = [&lower, &upper]() {
+    for (std::size_t c = 0; c < lower.size(); ++c) {
+      bool beats_all = true;
+      for (std::size_t o = 0; o < upper.size(); ++o) beats_all = beats_all && (o == c || lower[c] > upper[o]);
+      if (beats_all) return static_cast<std::int64_t>(c);
+    }
+    return std::int64_t{-1};
+  };
+  std::int64_t certain = find_certain();
+  // The gate: tighten the alternatives' upper bounds by the linearised chi2 rise, on the
+  // parent's graph (only when the cheap bounds left the choice open).
+  std::vector<double> gate_chi2(alternatives.size(), 0.0);
+  if (certain < 0 && params_.gate_scale > 0.0) {
+    const PoseGraph graph = GraphOf(parent, active, start);
+    for (std::size_t a = 0; a < alternatives.size(); ++a) {
+      for (const GraphEdge& edge : alternatives[a].edges) {  // a set's rise is at least each edge's
+        gate_chi2[a] = std::max(gate_chi2[a], params_.gate_scale * GateChi2LowerBound(graph, edge));
+      }
+      gate_chi2[a] = std::min(gate_chi2[a], chi2_e[a]);  // the rise never exceeds the start's chi2
+      upper[a + 1] = parent_l - 0.5 * gate_chi2[a] + alternatives[a].match_log_prob;
+    }
+    certain = find_certain();
+    if (certain == 0) stats_.gated += static_cast<std::int64_t>(alternatives.size());
   }
   if (certain > 0 && nodes_[parent].unsolved_chi2 + chi2_e[certain - 1] > params_.lazy_solve_chi2) certain = -1;
 
@@ -223,7 +299,7 @@ std::vector<std::int64_t> DataAssociationTree::EvaluateChildren(std::int64_t par
       child.unsolved_chi2 = nodes_[parent].unsolved_chi2 + chi2_e[c - 1];
       ++stats_.solves_skipped;
     } else if (certain >= 0) {
-      child.chi2 = nodes_[parent].chi2;  // the upper bound; solved if it is ever expanded
+      child.chi2 = nodes_[parent].chi2 + gate_chi2[c - 1];  // the upper bound; solved if it is ever expanded
       child.needs_solve = true;
       ++stats_.solves_skipped;
     } else {

@@ -24,7 +24,10 @@
 //   1. Expand the current leaf: evaluate every child (warm-started LM from the leaf's poses;
 //      the null child needs no solve; an alternative whose bounds already decide the choice
 //      is not solved either, EvaluateChildren) and follow the best; the others join the
-//      frontier.
+//      frontier. The bounds: an alternative's chi2 at the parent's poses bounds its optimum
+//      from above; a linearised gate (GateChi2LowerBound: the edge's innovation against the
+//      covariance of one path of the parent's graph between its vertices) bounds the rise
+//      from below, so a false loop far from the map is rejected without a solve.
 //   2. Backtrack: while the best frontier node (by L, then creation index) has a higher L
 //      than the current leaf, expand it greedily down to the current depth (its non-best
 //      children join the frontier), stopping as soon as the branch's L falls below the
@@ -84,6 +87,12 @@ struct DataAssociationParams {
   // Step 1's shortcut: chi2 of accepted edges a path may carry unoptimised (its L is then
   // under-estimated by at most half this); 0 solves every alternative.
   double lazy_solve_chi2 = 6.0;
+  // Step 1's gate: an alternative's optimal chi2 rise is taken to be at least gate_scale
+  // times its linearised lower bound (GateChi2LowerBound); below 1 it is a safety factor for
+  // the linearisation (the bound is exact only for a linear model); 0 disables the gate.
+  // With 0.5 a lone edge with log-probability 0 is rejected unsolved when its bound exceeds
+  // 2 x 11.345.
+  double gate_scale = 0.5;
   OptimizerParams optimizer = WarmOptimizerParams();  // per child: a short warm re-solve
 
   // A warm re-solve: few iterations, a small initial damping (the start is near the optimum).
@@ -97,6 +106,7 @@ struct DataAssociationParams {
     v.Field("expansions_max", expansions_max, "", "node expansions in the whole search");
     v.Field("lm_iterations_max", lm_iterations_max, "", "LM iterations in the whole search");
     v.Field("lazy_solve_chi2", lazy_solve_chi2, "", "chi2 a path may accept without re-solving");
+    v.Field("gate_scale", gate_scale, "", "weight of the linearised chi2 lower bound (0: no gate)");
     v.Group("optimizer", optimizer, "warm re-solve of each child node");
   }
   bool IsValid(std::string* why) const;
@@ -109,11 +119,23 @@ struct DataAssociationStats {
   std::int64_t backtrack_expansions = 0;  // of which frontier nodes (step 2)
   std::int64_t solves = 0;            // LM runs
   std::int64_t solves_skipped = 0;    // children decided by their bounds alone (step 1)
+  std::int64_t gated = 0;             // of which rejected by the gate's lower bound
   std::int64_t lm_iterations = 0;
   std::int64_t switches = 0;          // times the current leaf changed branch (step 2)
   std::int64_t dropped = 0;           // frontier nodes dropped out of the window
   bool budget_exhausted = false;
 };
+
+// The gate of step 1: a lower bound on the rise of the optimal chi2 when `edge` joins
+// `graph` (whose poses are at its optimum), for the model linearised there. Along one path
+// of the graph's edges from edge.from to edge.to (Dijkstra on the trace of the propagated
+// covariance), the covariance P of edge.to relative to edge.from is propagated edge by edge;
+// a path is a subset of the graph's constraints, so P bounds the graph's relative
+// covariance from above and e^T (J P J^T + Omega^-1)^-1 e (e, J: the edge's residual and
+// Jacobian) bounds the linear model's chi2 rise from below. The nonlinear rise can be a
+// little lower (3 % for a 3 m error on a 17-pose loop, the test), hence gate_scale. 0 when
+// no path joins them.
+double GateChi2LowerBound(const PoseGraph& graph, const GraphEdge& edge);
 
 class DataAssociationTree {
  public:

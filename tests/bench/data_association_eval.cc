@@ -10,7 +10,9 @@
 //     vertex-to-truth mapping, so only the counts are printed.
 // For a g2o graph each loop edge is one decision with one alternative (the edge, matching
 // log-probability 0) plus the null, in the order of its later vertex (when it would arrive).
-// Usage: data_association_eval manhattan [SEED [COUNT...]] | rrr
+// Usage: data_association_eval [--lazy|--dcs] [--random|--grouped] manhattan [SEED [COUNT...]]
+//        data_association_eval [--lazy|--dcs] rrr [FILE...]   (FILE relative to rrr_outliers/)
+// (--lazy / --dcs: one method only; --random / --grouped: one placement only.)
 // Wall times are printed for information (steady clock; this is a tool, not the core).
 #include <algorithm>
 #include <chrono>
@@ -23,10 +25,10 @@
 #include <vector>
 
 #include "base/pose2.h"
-#include "sim/random.h"
 #include "slam/data_association_tree.h"
 #include "slam/pose_graph_io.h"
 #include "slam/robust_optimizer.h"
+#include "vertigo_outliers.h"
 
 namespace {
 
@@ -38,45 +40,6 @@ const std::string kData = std::string(ADIT_SOURCE_DIR) + "/../shared/data/posegr
 
 double Seconds(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
-// ---- Manhattan, Vertigo protocol (as tests/bench/robust_eval.cc) ----
-
-std::vector<GraphPose> ReadTruth(const std::string& path) {
-  std::vector<GraphPose> truth;
-  std::ifstream in(path);
-  GraphPose p;
-  while (in >> p.x_m >> p.y_m >> p.yaw_rad) truth.push_back(p);
-  return truth;
-}
-
-// Appends `count` false loops; grouped: runs of 10 consecutive pairs (robust_eval.cc's Spoil).
-PoseGraph Spoil(PoseGraph graph, int count, bool grouped, std::uint64_t seed) {
-  sim::Rng rng(seed);
-  Matrix3 information = Matrix3::Identity();
-  for (const GraphEdge& e : graph.edges) {
-    if (IsLoopEdge(e)) {
-      information = e.information;
-      break;
-    }
-  }
-  const auto n = static_cast<std::uint64_t>(graph.vertices.size());
-  int added = 0;
-  while (added < count) {
-    const auto i = static_cast<std::int64_t>(rng.UniformIndex(n - 10));
-    const auto j = static_cast<std::int64_t>(rng.UniformIndex(n - 10));
-    if (std::llabs(i - j) < 20) continue;
-    const int run = grouped ? 10 : 1;
-    for (int k = 0; k < run && added < count; ++k, ++added) {
-      GraphEdge edge;
-      edge.from = i + k;
-      edge.to = j + k;
-      edge.T_a_b = GraphPose{rng.Gaussian(0.0, 0.3), rng.Gaussian(0.0, 0.3), rng.Gaussian(0.0, 10.0 * kPi / 180.0)};
-      edge.information = information;
-      graph.edges.push_back(edge);
-    }
-  }
-  return graph;
 }
 
 // ---- Errors ----
@@ -190,8 +153,8 @@ Verdict RunLazy(const PoseGraph& graph, const DataAssociationParams& params) {
   verdict.seconds = Seconds(start);
   const DataAssociationStats& s = tree.value().stats();
   char note[256];
-  std::snprintf(note, sizeof note, "%lld solves, %lld LM its, %lld backtracks, %lld switches%s",
-                static_cast<long long>(s.solves), static_cast<long long>(s.lm_iterations),
+  std::snprintf(note, sizeof note, "%lld solves, %lld gated, %lld LM its, %lld backtracks, %lld switches%s",
+                static_cast<long long>(s.solves), static_cast<long long>(s.gated), static_cast<long long>(s.lm_iterations),
                 static_cast<long long>(s.backtrack_expansions), static_cast<long long>(s.switches),
                 s.budget_exhausted ? ", budget exhausted" : "");
   verdict.note = note;
@@ -235,32 +198,48 @@ void Header() {
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
 }
 
-int Manhattan(std::uint64_t seed, const std::vector<int>& counts) {
+struct Options {
+  bool lazy = true;
+  bool dcs = true;
+  bool random = true;
+  bool grouped = true;
+};
+
+// DCS with warm, shorter LM runs: each reweighting starts from the previous optimum.
+OptimizerParams DcsOptimizer() {
+  OptimizerParams optimizer;
+  optimizer.iterations_max = 30;
+  optimizer.chi2_relative_decrease_min = 1e-6;
+  return optimizer;
+}
+
+int Manhattan(const Options& options, std::uint64_t seed, const std::vector<int>& counts) {
   const std::string dir = kData + "vertigo/manhattan/";
   auto graph = ReadPoseGraph(dir + "manhattanOlson3500.g2o");
   if (!graph.ok()) {
     std::fprintf(stderr, "%s\n", graph.error().message.c_str());
     return 2;
   }
-  const std::vector<GraphPose> truth = ReadTruth(dir + "manhattanOlson3500_nodes_groundTruth.dat");
+  const std::vector<GraphPose> truth = bench::ReadVertigoTruth(dir + "manhattanOlson3500_nodes_groundTruth.dat");
   const std::vector<bool> has_truth(truth.size(), true);
   Header();
-  // DCS with warm, shorter LM runs: each reweighting starts from the previous optimum.
-  OptimizerParams dcs_optimizer;
-  dcs_optimizer.iterations_max = 30;
-  dcs_optimizer.chi2_relative_decrease_min = 1e-6;
   for (const int count : counts) {
     for (const bool grouped : {false, true}) {
       if (count == 0 && grouped) continue;
-      const PoseGraph spoilt = Spoil(graph.value(), count, grouped, seed);
+      if (count > 0 && !(grouped ? options.grouped : options.random)) continue;
+      const PoseGraph spoilt = bench::AddVertigoOutliers(graph.value(), count, grouped, seed);
       std::vector<int> is_true(spoilt.edges.size(), 0);
       for (std::size_t i = 0; i < graph.value().edges.size(); ++i) is_true[i] = 1;
       const std::string name =
           "manhattan " + std::to_string(count) + (count == 0 ? "" : grouped ? " grouped" : " random");
-      const Verdict lazy = RunLazy(spoilt, DataAssociationParams{});
-      Row(name, "lazy tree", spoilt, is_true, lazy, lazy.poses.empty() ? NAN : AlignedRms(lazy.poses, truth, has_truth));
-      const Verdict dcs = RunDcs(spoilt, dcs_optimizer);
-      Row(name, "DCS", spoilt, is_true, dcs, dcs.poses.empty() ? NAN : AlignedRms(dcs.poses, truth, has_truth));
+      if (options.lazy) {
+        const Verdict lazy = RunLazy(spoilt, DataAssociationParams{});
+        Row(name, "lazy tree", spoilt, is_true, lazy, lazy.poses.empty() ? NAN : AlignedRms(lazy.poses, truth, has_truth));
+      }
+      if (options.dcs) {
+        const Verdict dcs = RunDcs(spoilt, DcsOptimizer());
+        Row(name, "DCS", spoilt, is_true, dcs, dcs.poses.empty() ? NAN : AlignedRms(dcs.poses, truth, has_truth));
+      }
     }
   }
   return 0;
@@ -346,8 +325,8 @@ std::vector<int> LabelLoops(const PoseGraph& graph, const std::vector<GraphPose>
   return is_true;
 }
 
-int Rrr() {
-  const std::vector<std::string> files = {
+int Rrr(const Options& options, std::vector<std::string> files) {
+  if (files.empty()) files = {
       "B25b/B25b_0.000.g2o", "B25b/B25b_0.250.g2o", "B25b/B25b_0.500.g2o", "B25b/B25b_0.750.g2o",
       "B25b/B25b_1.000.g2o", "Bovisa/Bovisa04_odometry_bow_tr.g2o", "NewCollege/NewCollege_odometry_bow_tr.g2o"};
   Header();
@@ -374,12 +353,16 @@ int Rrr() {
     }
     if (dropped > 0) std::fprintf(stderr, "%s: %d self-loop edges dropped\n", file.c_str(), dropped);
     const std::string name = file.substr(file.find('/') + 1);
-    const Verdict lazy = RunLazy(graph.value(), DataAssociationParams{});
-    Row(name, "lazy tree", graph.value(), is_true, lazy,
-        b25b && !lazy.poses.empty() ? AlignedRms(lazy.poses, truth, has_truth) : NAN);
-    const Verdict dcs = RunDcs(graph.value(), OptimizerParams{});
-    Row(name, "DCS", graph.value(), is_true, dcs,
-        b25b && !dcs.poses.empty() ? AlignedRms(dcs.poses, truth, has_truth) : NAN);
+    if (options.lazy) {
+      const Verdict lazy = RunLazy(graph.value(), DataAssociationParams{});
+      Row(name, "lazy tree", graph.value(), is_true, lazy,
+          b25b && !lazy.poses.empty() ? AlignedRms(lazy.poses, truth, has_truth) : NAN);
+    }
+    if (options.dcs) {
+      const Verdict dcs = RunDcs(graph.value(), DcsOptimizer());
+      Row(name, "DCS", graph.value(), is_true, dcs,
+          b25b && !dcs.poses.empty() ? AlignedRms(dcs.poses, truth, has_truth) : NAN);
+    }
   }
   return 0;
 }
@@ -387,15 +370,33 @@ int Rrr() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string mode = argc > 1 ? argv[1] : "";
-  if (mode == "manhattan") {
-    const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
-    std::vector<int> counts;
-    for (int i = 3; i < argc; ++i) counts.push_back(std::atoi(argv[i]));
-    if (counts.empty()) counts = {0, 10, 100, 1000};
-    return Manhattan(seed, counts);
+  Options options;
+  std::vector<std::string> args;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--lazy") {
+      options.dcs = false;
+    } else if (arg == "--dcs") {
+      options.lazy = false;
+    } else if (arg == "--random") {
+      options.grouped = false;
+    } else if (arg == "--grouped") {
+      options.random = false;
+    } else {
+      args.push_back(arg);
+    }
   }
-  if (mode == "rrr") return Rrr();
-  std::fprintf(stderr, "usage: data_association_eval manhattan [SEED [COUNT...]] | rrr\n");
+  const std::string mode = args.empty() ? "" : args[0];
+  if (mode == "manhattan") {
+    const std::uint64_t seed = args.size() > 1 ? std::strtoull(args[1].c_str(), nullptr, 10) : 1;
+    std::vector<int> counts;
+    for (std::size_t i = 2; i < args.size(); ++i) counts.push_back(std::atoi(args[i].c_str()));
+    if (counts.empty()) counts = {0, 10, 100, 1000};
+    return Manhattan(options, seed, counts);
+  }
+  if (mode == "rrr") return Rrr(options, std::vector<std::string>(args.begin() + 1, args.end()));
+  std::fprintf(stderr,
+               "usage: data_association_eval [--lazy|--dcs] [--random|--grouped] manhattan [SEED [COUNT...]]\n"
+               "       data_association_eval [--lazy|--dcs] rrr [FILE...]\n");
   return 2;
 }

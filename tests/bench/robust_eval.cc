@@ -13,24 +13,14 @@
 #include <string>
 #include <vector>
 
-#include "sim/random.h"
 #include "slam/pose_graph_io.h"
 #include "slam/robust_optimizer.h"
+#include "vertigo_outliers.h"
 
 namespace {
 
 using namespace adit;
 using namespace adit::slam;
-
-constexpr double kPi = 3.14159265358979323846;
-
-std::vector<GraphPose> ReadTruth(const std::string& path) {
-  std::vector<GraphPose> truth;
-  std::ifstream in(path);
-  GraphPose p;
-  while (in >> p.x_m >> p.y_m >> p.yaw_rad) truth.push_back(p);
-  return truth;
-}
 
 double RmsError(const PoseGraph& graph, const std::vector<GraphPose>& truth) {
   double sum = 0.0;
@@ -39,35 +29,6 @@ double RmsError(const PoseGraph& graph, const std::vector<GraphPose>& truth) {
            std::pow(graph.vertices[i].T_world_vertex.y_m - truth[i].y_m, 2);
   }
   return std::sqrt(sum / static_cast<double>(truth.size()));
-}
-
-// Appends `count` false loops; returns the graph. grouped: runs of 10 consecutive pairs.
-PoseGraph Spoil(PoseGraph graph, int count, bool grouped, std::uint64_t seed) {
-  sim::Rng rng(seed);
-  Matrix3 information = Matrix3::Identity();
-  for (const GraphEdge& e : graph.edges) {
-    if (IsLoopEdge(e)) {
-      information = e.information;
-      break;
-    }
-  }
-  const auto n = static_cast<std::uint64_t>(graph.vertices.size());
-  int added = 0;
-  while (added < count) {
-    const std::int64_t i = static_cast<std::int64_t>(rng.UniformIndex(n - 10));
-    const std::int64_t j = static_cast<std::int64_t>(rng.UniformIndex(n - 10));
-    if (std::llabs(i - j) < 20) continue;
-    const int run = grouped ? 10 : 1;
-    for (int k = 0; k < run && added < count; ++k, ++added) {
-      GraphEdge edge;
-      edge.from = i + k;
-      edge.to = j + k;
-      edge.T_a_b = GraphPose{rng.Gaussian(0.0, 0.3), rng.Gaussian(0.0, 0.3), rng.Gaussian(0.0, 10.0 * kPi / 180.0)};
-      edge.information = information;
-      graph.edges.push_back(edge);
-    }
-  }
-  return graph;
 }
 
 void Row(const char* method, const char* placement, int count, const PoseGraph& spoilt, std::size_t true_edges,
@@ -97,7 +58,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", graph.error().message.c_str());
     return 2;
   }
-  const std::vector<GraphPose> truth = ReadTruth(dir + "manhattanOlson3500_nodes_groundTruth.dat");
+  const std::vector<GraphPose> truth = bench::ReadVertigoTruth(dir + "manhattanOlson3500_nodes_groundTruth.dat");
   std::printf("| method | false loops placed | false loops | precision | recall | RMS position error (m) |\n");
   std::printf("|---|---|---|---|---|---|\n");
   std::fflush(stdout);
@@ -106,7 +67,7 @@ int main(int argc, char** argv) {
     for (bool grouped : {false, true}) {
       if (count == 0 && grouped) continue;
       const char* placement = count == 0 ? "-" : grouped ? "grouped" : "random";
-      const PoseGraph spoilt = Spoil(graph.value(), count, grouped, seed);
+      const PoseGraph spoilt = bench::AddVertigoOutliers(graph.value(), count, grouped, seed);
       auto plain = OptimizePoseGraph(spoilt, optimizer);
       if (plain.ok()) {
         // Plain least squares accepts every loop it is given.

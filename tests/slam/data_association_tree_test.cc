@@ -9,7 +9,10 @@
 //   - the null is chosen when every alternative is far from the map;
 //   - an exhausted budget: later decisions take the null without a solve, flagged;
 //   - determinism: the same decisions give the same choices and the same bits;
-//   - bad input is an error naming the decision, never a crash.
+//   - bad input is an error naming the decision, never a crash;
+//   - the gate (GateChi2LowerBound): never above the chi2 rise a full solve finds, close to
+//     it on a chain (where the path is the whole graph), and it rejects a false loop far
+//     from the map without a solve while the same search without the gate solves it.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -269,6 +272,78 @@ TEST_CASE("bad decisions are errors that name the decision") {
   DataAssociationParams params;
   params.null_log_prob = 1.0;
   CHECK_FALSE(DataAssociationTree::Create(base, params).ok());
+  DataAssociationParams gate;
+  gate.gate_scale = 1.5;
+  CHECK_FALSE(DataAssociationTree::Create(base, gate).ok());
+}
+
+// The optimal chi2 of base + edge minus the base's optimum (a full, converged solve).
+double SolvedRise(const PoseGraph& base, const GraphEdge& edge) {
+  OptimizerParams converged;
+  converged.iterations_max = 200;
+  Outcome<OptimizeResult> before = OptimizePoseGraph(base, converged);
+  REQUIRE(before.ok());
+  PoseGraph with = before.value().graph;
+  with.edges.push_back(edge);
+  Outcome<OptimizeResult> after = OptimizePoseGraph(with, converged);
+  REQUIRE(after.ok());
+  return after.value().chi2_final - before.value().chi2_final;
+}
+
+TEST_CASE("the gate's bound is below the solved chi2 rise, and tight on a chain") {
+  std::vector<GraphPose> truth;
+  PoseGraph base = MakeSquareLoop(18, &truth);
+  const bool with_loop = GENERATE(false, true);  // a chain, or a chain with a true loop 0 -> 16
+  INFO("with a loop " << with_loop);
+  if (with_loop) base.edges.push_back(Loop(truth, 0, 16, 0.0, 0.0).edges[0]);
+  Outcome<OptimizeResult> optimum = OptimizePoseGraph(base, OptimizerParams{});
+  REQUIRE(optimum.ok());
+  for (const double shift_m : {0.05, 0.3, 1.0, 3.0}) {
+    for (const int old_pose : {1, 5}) {
+      INFO("shift " << shift_m << " m, old pose " << old_pose);
+      const GraphEdge edge = Loop(truth, old_pose, 17, shift_m, 0.0).edges[0];
+      const double bound = GateChi2LowerBound(optimum.value().graph, edge);
+      const double rise = SolvedRise(base, edge);
+      CHECK(bound > 0.0);
+      // Linearised: the nonlinear rise can lie a little below (3 % at 3 m here); the
+      // default gate_scale of 0.5 leaves a factor 2.
+      CHECK(bound <= 1.05 * rise + 1e-9);
+      CHECK(DataAssociationParams{}.gate_scale * bound <= rise);
+      // A chain's one path is the whole graph: the bound is the linear model's rise.
+      if (!with_loop && shift_m <= 0.3) CHECK(bound >= 0.9 * rise);
+    }
+  }
+  // No path: no bound.
+  PoseGraph apart = optimum.value().graph;
+  apart.edges.erase(apart.edges.begin() + 7);  // cuts the chain between 7 and 8
+  if (with_loop) apart.edges.pop_back();
+  CHECK(GateChi2LowerBound(apart, Loop(truth, 1, 17, 3.0, 0.0).edges[0]) == 0.0);
+}
+
+TEST_CASE("the gate rejects a loop far from the map without a solve") {
+  std::vector<GraphPose> truth;
+  const PoseGraph base = MakeSquareLoop(18, &truth);
+  AssociationDecision far;
+  far.alternatives = {Loop(truth, 0, 16, 8.0, 0.0)};
+  AssociationDecision good;
+  good.alternatives = {Loop(truth, 1, 17, 0.0, 0.0)};
+  const auto run = [&](double gate_scale) {
+    DataAssociationParams params;
+    params.gate_scale = gate_scale;
+    DataAssociationTree tree = MakeTree(base, params);
+    REQUIRE_FALSE(tree.AddDecision(far));
+    REQUIRE_FALSE(tree.AddDecision(good));
+    return tree;
+  };
+  const DataAssociationTree gated = run(0.5);
+  const DataAssociationTree ungated = run(0.0);
+  const std::vector<std::int64_t> expected{kNullChoice, 0};
+  CHECK(gated.Choices() == expected);
+  CHECK(ungated.Choices() == expected);
+  CHECK(gated.stats().gated == 1);
+  CHECK(ungated.stats().gated == 0);
+  CHECK(gated.stats().solves < ungated.stats().solves);
+  CHECK(gated.stats().solves == 1);  // the root only: the good loop is certain by its chi2
 }
 
 }  // namespace
