@@ -11,6 +11,8 @@
 //   DIR/sections.csv          a cross-section profile every 5 m (width, height, area)
 //   DIR/elevation.csv         the route's elevation every metre
 //   summary.json "volumetric" counts, the void volume (m^3) and the voxel counts
+// placed with vertical SLAM's pose (x, y, z, yaw, pitch; slam/vertical_slam_track.h) when the
+// log has a vertical laser, else with the 2-D pose at z = 0, level; "pose_source" says which.
 // and prints its wall time to stdout; progress goes to stderr. Frames are fed in log order,
 // exactly as Core::Step will feed them. --odometry-only writes the raw odometry nearest each
 // scan's stamp instead of SLAM (the evaluator's reference check).
@@ -47,6 +49,9 @@
 
 #include "mapping/products.h"
 #include "mapping/volumetric_map.h"
+#endif
+#ifdef ADIT_HAVE_VERTICAL_SLAM
+#include "slam/vertical_slam_track.h"
 #endif
 
 namespace adit::cli {
@@ -200,11 +205,8 @@ Status WriteGrid(const LoadedLog& log, int laser_id, const std::vector<StampedPo
 
 #ifdef ADIT_HAVE_MAPPING
 // The 2-D SLAM pose at time t, interpolated between the trajectory's poses (one per
-// horizontal scan; clamped at its ends), placed in 3-D at z = 0 and level.
-// TODO(vertical SLAM): z and pitch come from nothing here, so a mine that climbs or dips is
-// mapped flat. slam/vertical_slam.h (VerticalSlam, issue 6 item 1, another helper's) gives
-// (x, y, z, yaw, pitch) per vertical scan; once `adit map` links adit_vertical_slam, feed it
-// AddHorizontal / AddVerticalScan in log order and take T_world_base() here instead.
+// horizontal scan; clamped at its ends), placed in 3-D at z = 0 and level: the pose of the
+// 3-D products when the log has no vertical laser (VolumetricPoses below).
 Eigen::Isometry3d PoseAt(const std::vector<StampedPose>& trajectory, TimeUs t) {
   auto after = std::lower_bound(trajectory.begin(), trajectory.end(), t,
                                 [](const StampedPose& p, TimeUs time) { return p.time_us < time; });
@@ -227,14 +229,80 @@ Eigen::Isometry3d PoseAt(const std::vector<StampedPose>& trajectory, TimeUs t) {
   return T;
 }
 
+// Where the 3-D products are placed: vertical SLAM's track when the log has a vertical laser
+// (and this build has vertical SLAM), else the 2-D trajectory at z = 0, level.
+struct VolumetricPoses {
+  const std::vector<StampedPose>* trajectory = nullptr;
+#ifdef ADIT_HAVE_VERTICAL_SLAM
+  std::vector<slam::StampedPose3> track;  // empty: not used
+#endif
+  std::string source;  // the products' pose_source
+
+  Eigen::Isometry3d At(TimeUs t) const {
+#ifdef ADIT_HAVE_VERTICAL_SLAM
+    if (!track.empty()) return slam::TrackPoseAt(track, t);
+#endif
+    return PoseAt(*trajectory, t);
+  }
+};
+
+// Runs vertical SLAM over the log (after the 2-D pass, with its trajectory as the horizontal
+// estimate) when there is a vertical laser; progress on stderr. `odom_id` < 0: the forward
+// distance comes from the 2-D estimate too. A failure falls back to z = 0 and says so.
+VolumetricPoses MakeVolumetricPoses(const LoadedLog& log, const std::vector<StampedPose>& trajectory, int laser_id,
+                                    int odom_id, const std::string& horizontal_name, bool quiet) {
+  VolumetricPoses poses;
+  poses.trajectory = &trajectory;
+  poses.source = horizontal_name + ", z = 0, level (no vertical laser)";
+  const int vertical_id = FirstSensor(log.sensors, SensorKind::kLaserVertical);
+  if (vertical_id < 0) return poses;
+#ifdef ADIT_HAVE_VERTICAL_SLAM
+  slam::VerticalTrackInput input;
+  input.sensors = &log.sensors;
+  input.frames = &log.frames;
+  input.horizontal = &trajectory;
+  input.horizontal_laser_id = laser_id;
+  input.vertical_laser_id = vertical_id;
+  input.odometry_id = odom_id;
+  const Clock::time_point start = Clock::now();
+  if (!quiet) {
+    input.progress = [start](std::size_t done, std::size_t total) {
+      std::fprintf(stderr, "adit map: vertical SLAM %zu of %zu scans, %.1f s\n", done, total, SecondsSince(start));
+    };
+  }
+  Outcome<slam::VerticalTrack> track = slam::TrackVertical(input);
+  if (!track.ok()) {
+    std::fprintf(stderr, "adit map: 3-D map at z = 0: %s\n", track.error().message.c_str());
+    poses.source = horizontal_name + ", z = 0, level (vertical SLAM failed: " + track.error().message + ")";
+    return poses;
+  }
+  const slam::VerticalSlamStats& st = track.value().stats;
+  if (!track.value().first_failure.empty()) {
+    std::fprintf(stderr, "adit map: vertical SLAM: %lld of %lld scans not used, first at %s\n",
+                 static_cast<long long>(st.failures), static_cast<long long>(st.scans),
+                 track.value().first_failure.c_str());
+  }
+  poses.source = std::string("vertical SLAM (z, pitch; forward distance from ") +
+                 (track.value().forward_from_odometry ? "odometry" : horizontal_name) + ", lateral and yaw from " +
+                 horizontal_name + "; " + std::to_string(st.matched) + " of " + std::to_string(st.scans) +
+                 " vertical scans matched)";
+  poses.track = std::move(track.value().poses);
+#else
+  (void)laser_id, (void)odom_id, (void)quiet;
+  poses.source = horizontal_name + ", z = 0, level (this build has no vertical SLAM)";
+#endif
+  return poses;
+}
+
 // The volumetric products, when the log has a laser for them; adds "volumetric" to
 // *summary (one JSON object line). Scans the map refuses are counted and the first reason
 // printed; a product that cannot be made (no faces) is named on stderr, not written empty.
-Status WriteVolumetric(const LoadedLog& log, const std::vector<StampedPose>& trajectory, const std::string& dir,
-                       std::string* summary) {
+Status WriteVolumetric(const LoadedLog& log, const std::vector<StampedPose>& trajectory, int laser_id, int odom_id,
+                       const std::string& horizontal_name, bool quiet, const std::string& dir, std::string* summary) {
   bool any = false;
   for (const SensorInfo& s : log.sensors.sensors) any = any || mapping::IsVolumetricLaser(s.kind);
   if (!any || trajectory.empty()) return std::nullopt;
+  VolumetricPoses poses = MakeVolumetricPoses(log, trajectory, laser_id, odom_id, horizontal_name, quiet);
   Outcome<mapping::VolumetricMap> made = mapping::VolumetricMap::Create(mapping::MappingParams{});
   if (!made.ok()) return made.error();
   mapping::VolumetricMap& map = made.value();
@@ -246,11 +314,11 @@ Status WriteVolumetric(const LoadedLog& log, const std::vector<StampedPose>& tra
     if (scan == nullptr) continue;
     const SensorInfo* sensor = log.sensors.Find(scan->sensor_id);
     if (sensor == nullptr || !mapping::IsVolumetricLaser(sensor->kind)) continue;
-    if (Status st = map.AddScan(frame.time_us, *scan, tilt_rad, *sensor, PoseAt(trajectory, frame.time_us))) {
+    if (Status st = map.AddScan(frame.time_us, *scan, tilt_rad, *sensor, poses.At(frame.time_us))) {
       if (refused++ == 0) std::fprintf(stderr, "adit map: 3-D map skips %s\n", st->message.c_str());
     }
   }
-  const mapping::MapProducts p = mapping::MakeProducts(map, "slam2d, z = 0, level (no vertical SLAM yet)");
+  const mapping::MapProducts p = mapping::MakeProducts(map, poses.source);
   for (const std::string& why : p.missing) std::fprintf(stderr, "adit map: not written: %s\n", why.c_str());
   if (p.cloud_ply) {
     if (Status st = WriteFileAtomic(dir + "/cloud.ply", *p.cloud_ply)) return st;
@@ -305,7 +373,14 @@ int RunMap(const MapArgs& args) {
   }
   const double slam_s = SecondsSince(slam_start);
 #ifdef ADIT_HAVE_MAPPING
-  if (Status s = WriteVolumetric(log.value(), run.trajectory, args.out_dir, &run.summary)) return Fail(s->message, 2);
+  // The forward distance of the 3-D pose comes from odometry unless the run was told not to
+  // use it (slam/vertical_slam_track.h says why).
+  const int odom_for_3d = args.no_odometry ? -1 : odom_id;
+  const std::string horizontal_name = args.odometry_only ? "odometry" : "slam2d";
+  if (Status s = WriteVolumetric(log.value(), run.trajectory, laser_id, odom_for_3d, horizontal_name, args.quiet,
+                                 args.out_dir, &run.summary)) {
+    return Fail(s->message, 2);
+  }
 #endif
   if (Status s = WriteFileAtomic(args.out_dir + "/trajectory.tum", TumText(run.trajectory))) return Fail(s->message, 2);
   if (!run.graph.vertices.empty()) {

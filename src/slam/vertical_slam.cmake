@@ -7,5 +7,7 @@ add_library(adit_vertical_slam STATIC
   ${CMAKE_CURRENT_LIST_DIR}/vertical_slam.cc
   ${CMAKE_CURRENT_LIST_DIR}/vertical_slam_filters.cc
   ${CMAKE_CURRENT_LIST_DIR}/vertical_plane_matcher.cc
+  ${CMAKE_CURRENT_LIST_DIR}/vertical_slam_track.cc
 )
-target_link_libraries(adit_vertical_slam PUBLIC adit_scan_matching adit_base Eigen3::Eigen)
+# adit_io for StampedPose (io/map_writers.h), the 2-D trajectory vertical_slam_track.h takes.
+target_link_libraries(adit_vertical_slam PUBLIC adit_scan_matching adit_io adit_base Eigen3::Eigen)
