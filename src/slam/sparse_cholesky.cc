@@ -1,5 +1,6 @@
 #include "slam/sparse_cholesky.h"
 
+#include <algorithm>
 #include <cstring>
 
 #include <cholmod.h>
@@ -8,32 +9,74 @@
 
 namespace adit::slam {
 
-// Owns the CHOLMOD workspace and the matrix and factor allocated in it; frees them in the
-// reverse order of allocation.
+// Owns the CHOLMOD workspace and the matrix, factor and solve buffers allocated in it; frees
+// them in the reverse order of allocation.
+//
+// Why the matrix is stored already permuted: for a simplicial factor of an upper-stored
+// matrix with a non-natural ordering, cholmod_factorize transposes the whole matrix twice on
+// every call (A(p,p) as a lower triangle, then back to upper) before cholmod_rowfac -- with
+// its allocations, a large part of each iteration's time on 10^4-vertex graphs. So Analyze
+// takes AMD's ordering (postordered) once, stores P A P^T's upper triangle with a map from
+// the caller's value order, and analyses that matrix again with the natural ordering: the
+// factorisation then reads the matrix as it is. rowfac sees the very matrix (same entries,
+// same order) the two transposes would have built, and the solve applies the same
+// permutation by copies, so every number is the same as CHOLMOD's own permuted path.
 struct SparseCholesky::Impl {
   cholmod_common common;
-  cholmod_sparse* matrix = nullptr;
-  cholmod_factor* factor = nullptr;
+  cholmod_sparse* matrix = nullptr;  // upper triangle of P A P^T, columns sorted
+  cholmod_factor* factor = nullptr;  // of P A P^T, natural ordering
+  cholmod_dense* rhs = nullptr;      // solve buffers, reused across calls
+  cholmod_dense* solution = nullptr;
+  cholmod_dense* work_y = nullptr;
+  cholmod_dense* work_e = nullptr;
+  std::vector<SuiteSparse_long> permutation;  // permuted index k -> caller's index
+  std::vector<std::int64_t> value_target;     // caller's value k -> its place in matrix->x
   bool factorized = false;
 
   Impl() {
     cholmod_l_start(&common);
     common.supernodal = CHOLMOD_SIMPLICIAL;  // no BLAS, hence no BLAS threads
     common.final_ll = true;                  // LL^T: a non-positive pivot is reported
-    common.nmethods = 1;                     // one pinned ordering ...
-    common.method[0].ordering = CHOLMOD_AMD; // ... AMD
-    common.postorder = true;
     common.print = 0;  // library code never prints; errors come back as values
     common.error_handler = nullptr;
   }
-  ~Impl() {
-    if (factor != nullptr) cholmod_l_free_factor(&factor, &common);
-    if (matrix != nullptr) cholmod_l_free_sparse(&matrix, &common);
-    cholmod_l_finish(&common);
-  }
+  ~Impl() { FreeAll(); cholmod_l_finish(&common); }
   Impl(const Impl&) = delete;
   Impl& operator=(const Impl&) = delete;
+
+  void FreeAll() {
+    if (work_e != nullptr) cholmod_l_free_dense(&work_e, &common);
+    if (work_y != nullptr) cholmod_l_free_dense(&work_y, &common);
+    if (solution != nullptr) cholmod_l_free_dense(&solution, &common);
+    if (rhs != nullptr) cholmod_l_free_dense(&rhs, &common);
+    if (factor != nullptr) cholmod_l_free_factor(&factor, &common);
+    if (matrix != nullptr) cholmod_l_free_sparse(&matrix, &common);
+    factorized = false;
+  }
+
+  // One pinned ordering (the pattern alone decides it): AMD, postordered; or natural.
+  void UseOrdering(int ordering) {
+    common.nmethods = 1;
+    common.method[0].ordering = ordering;
+    common.postorder = ordering != CHOLMOD_NATURAL;  // natural must stay the identity
+  }
 };
+
+namespace {
+
+// A packed, sorted, upper-stored (stype 1) real matrix with the given structure, values 0.
+cholmod_sparse* AllocateUpper(std::size_t n, const std::vector<SuiteSparse_long>& column_starts,
+                              const std::vector<SuiteSparse_long>& row_indices, cholmod_common* common) {
+  cholmod_sparse* matrix = cholmod_l_allocate_sparse(n, n, row_indices.size(), /*sorted=*/1, /*packed=*/1,
+                                                     /*stype=*/1, CHOLMOD_REAL, common);
+  if (matrix == nullptr) return nullptr;
+  std::memcpy(matrix->p, column_starts.data(), column_starts.size() * sizeof(SuiteSparse_long));
+  std::memcpy(matrix->i, row_indices.data(), row_indices.size() * sizeof(SuiteSparse_long));
+  std::memset(matrix->x, 0, row_indices.size() * sizeof(double));
+  return matrix;
+}
+
+}  // namespace
 
 SparseCholesky::SparseCholesky() : impl_(std::make_unique<Impl>()) {}
 SparseCholesky::~SparseCholesky() = default;
@@ -45,32 +88,85 @@ Status SparseCholesky::Analyze(const SparsePattern& pattern) {
   ADIT_CHECK(static_cast<std::int64_t>(pattern.column_starts.size()) == pattern.dimension + 1);
   ADIT_CHECK(static_cast<std::int64_t>(pattern.row_indices.size()) == pattern.column_starts.back());
   Impl& impl = *impl_;
-  if (impl.factor != nullptr) cholmod_l_free_factor(&impl.factor, &impl.common);
-  if (impl.matrix != nullptr) cholmod_l_free_sparse(&impl.matrix, &impl.common);
-  impl.factorized = false;
+  impl.FreeAll();
   const std::size_t n = static_cast<std::size_t>(pattern.dimension);
   const std::size_t nnz = pattern.row_indices.size();
-  // stype 1: only the upper triangle is stored; sorted, packed, real values.
-  impl.matrix = cholmod_l_allocate_sparse(n, n, nnz, /*sorted=*/1, /*packed=*/1, /*stype=*/1, CHOLMOD_REAL,
-                                          &impl.common);
+
+  // The ordering, from the caller's pattern: AMD, postordered.
+  {
+    const std::vector<SuiteSparse_long> starts(pattern.column_starts.begin(), pattern.column_starts.end());
+    const std::vector<SuiteSparse_long> rows(pattern.row_indices.begin(), pattern.row_indices.end());
+    cholmod_sparse* original = AllocateUpper(n, starts, rows, &impl.common);
+    if (original == nullptr) return Error{"cholmod: cannot allocate the matrix"};
+    impl.UseOrdering(CHOLMOD_AMD);
+    cholmod_factor* ordering = cholmod_l_analyze(original, &impl.common);
+    const int status = impl.common.status;
+    cholmod_l_free_sparse(&original, &impl.common);
+    if (ordering == nullptr || status != CHOLMOD_OK) {
+      if (ordering != nullptr) cholmod_l_free_factor(&ordering, &impl.common);
+      return Error{"cholmod: ordering failed (status " + std::to_string(status) + ")"};
+    }
+    const auto* perm = static_cast<const SuiteSparse_long*>(ordering->Perm);
+    impl.permutation.assign(perm, perm + n);
+    cholmod_l_free_factor(&ordering, &impl.common);
+  }
+  std::vector<std::int64_t> inverse(n);
+  for (std::size_t k = 0; k < n; ++k) inverse[static_cast<std::size_t>(impl.permutation[k])] = static_cast<std::int64_t>(k);
+
+  // Entry (r, c) of the caller's upper triangle lands at (min, max) of (inverse[r], inverse[c]).
+  // Two stable counting sorts, by row and then by column, give each column its rows in order.
+  std::vector<std::int64_t> new_row(nnz);
+  std::vector<std::int64_t> new_column(nnz);
+  for (std::size_t c = 0; c < n; ++c) {
+    for (std::int64_t k = pattern.column_starts[c]; k < pattern.column_starts[c + 1]; ++k) {
+      const std::int64_t a = inverse[static_cast<std::size_t>(pattern.row_indices[static_cast<std::size_t>(k)])];
+      const std::int64_t b = inverse[c];
+      new_row[static_cast<std::size_t>(k)] = std::min(a, b);
+      new_column[static_cast<std::size_t>(k)] = std::max(a, b);
+    }
+  }
+  const auto counting_order = [n, nnz](const std::vector<std::int64_t>& key, const std::vector<std::int64_t>& input,
+                                       std::vector<SuiteSparse_long>* starts) {
+    starts->assign(n + 1, 0);
+    for (const std::int64_t k : input) ++(*starts)[static_cast<std::size_t>(key[static_cast<std::size_t>(k)]) + 1];
+    for (std::size_t j = 0; j < n; ++j) (*starts)[j + 1] += (*starts)[j];
+    std::vector<SuiteSparse_long> next(starts->begin(), starts->end() - 1);
+    std::vector<std::int64_t> output(nnz);
+    for (const std::int64_t k : input) output[static_cast<std::size_t>(next[static_cast<std::size_t>(key[static_cast<std::size_t>(k)])]++)] = k;
+    return output;
+  };
+  std::vector<std::int64_t> identity(nnz);
+  for (std::size_t k = 0; k < nnz; ++k) identity[k] = static_cast<std::int64_t>(k);
+  std::vector<SuiteSparse_long> starts;
+  const std::vector<std::int64_t> by_row = counting_order(new_row, identity, &starts);
+  const std::vector<std::int64_t> by_column = counting_order(new_column, by_row, &starts);
+  std::vector<SuiteSparse_long> rows(nnz);
+  impl.value_target.assign(nnz, 0);
+  for (std::size_t place = 0; place < nnz; ++place) {
+    const std::int64_t k = by_column[place];
+    rows[place] = new_row[static_cast<std::size_t>(k)];
+    impl.value_target[static_cast<std::size_t>(k)] = static_cast<std::int64_t>(place);
+  }
+
+  impl.matrix = AllocateUpper(n, starts, rows, &impl.common);
   if (impl.matrix == nullptr) return Error{"cholmod: cannot allocate the matrix"};
-  auto* column_starts = static_cast<SuiteSparse_long*>(impl.matrix->p);
-  auto* row_indices = static_cast<SuiteSparse_long*>(impl.matrix->i);
-  for (std::size_t k = 0; k <= n; ++k) column_starts[k] = pattern.column_starts[k];
-  for (std::size_t k = 0; k < nnz; ++k) row_indices[k] = pattern.row_indices[k];
-  std::memset(impl.matrix->x, 0, nnz * sizeof(double));
+  impl.UseOrdering(CHOLMOD_NATURAL);
   impl.factor = cholmod_l_analyze(impl.matrix, &impl.common);
   if (impl.factor == nullptr || impl.common.status != CHOLMOD_OK) {
     return Error{"cholmod: symbolic analysis failed (status " + std::to_string(impl.common.status) + ")"};
   }
+  ADIT_CHECK(impl.factor->ordering == CHOLMOD_NATURAL);
+  impl.rhs = cholmod_l_allocate_dense(n, 1, n, CHOLMOD_REAL, &impl.common);
+  if (impl.rhs == nullptr) return Error{"cholmod: cannot allocate the right-hand side"};
   return std::nullopt;
 }
 
 Status SparseCholesky::Factorize(const std::vector<double>& values) {
   Impl& impl = *impl_;
   ADIT_CHECK(impl.factor != nullptr);
-  ADIT_CHECK(values.size() == impl.matrix->nzmax);
-  std::memcpy(impl.matrix->x, values.data(), values.size() * sizeof(double));
+  ADIT_CHECK(values.size() == impl.value_target.size());
+  auto* x = static_cast<double*>(impl.matrix->x);
+  for (std::size_t k = 0; k < values.size(); ++k) x[impl.value_target[k]] = values[k];
   impl.factorized = false;
   const int ok = cholmod_l_factorize(impl.matrix, impl.factor, &impl.common);
   if (impl.common.status == CHOLMOD_NOT_POSDEF || impl.factor->minor < impl.factor->n) {
@@ -87,19 +183,18 @@ Status SparseCholesky::Factorize(const std::vector<double>& values) {
 Status SparseCholesky::Solve(const Eigen::VectorXd& rhs, Eigen::VectorXd* solution) {
   Impl& impl = *impl_;
   ADIT_CHECK(impl.factorized);
-  ADIT_CHECK(static_cast<std::size_t>(rhs.size()) == impl.factor->n);
-  cholmod_dense* b = cholmod_l_allocate_dense(rhs.size(), 1, rhs.size(), CHOLMOD_REAL, &impl.common);
-  if (b == nullptr) return Error{"cholmod: cannot allocate the right-hand side"};
-  std::memcpy(b->x, rhs.data(), rhs.size() * sizeof(double));
-  cholmod_dense* x = cholmod_l_solve(CHOLMOD_A, impl.factor, b, &impl.common);
-  cholmod_l_free_dense(&b, &impl.common);
-  if (x == nullptr || impl.common.status != CHOLMOD_OK) {
-    if (x != nullptr) cholmod_l_free_dense(&x, &impl.common);
+  const std::size_t n = impl.factor->n;
+  ADIT_CHECK(static_cast<std::size_t>(rhs.size()) == n);
+  auto* b = static_cast<double*>(impl.rhs->x);
+  for (std::size_t k = 0; k < n; ++k) b[k] = rhs[impl.permutation[k]];
+  if (!cholmod_l_solve2(CHOLMOD_A, impl.factor, impl.rhs, nullptr, &impl.solution, nullptr, &impl.work_y,
+                        &impl.work_e, &impl.common) ||
+      impl.common.status != CHOLMOD_OK) {
     return Error{"cholmod: solve failed (status " + std::to_string(impl.common.status) + ")"};
   }
   solution->resize(rhs.size());
-  std::memcpy(solution->data(), x->x, rhs.size() * sizeof(double));
-  cholmod_l_free_dense(&x, &impl.common);
+  const auto* y = static_cast<const double*>(impl.solution->x);
+  for (std::size_t k = 0; k < n; ++k) (*solution)[impl.permutation[k]] = y[k];
   return std::nullopt;
 }
 

@@ -6,6 +6,9 @@
 
 #include <Eigen/Cholesky>
 
+#include <cmath>
+#include <string>
+
 #include "slam/block_sparse_matrix.h"
 #include "slam/sparse_cholesky.h"
 
@@ -70,6 +73,90 @@ TEST_CASE("CHOLMOD solves agree with a dense LDLT, before and after refactorisat
     CHECK((sparse_solution - dense_solution).norm() < 1e-12 * dense_solution.norm());
   }
   CHECK(std::string(SparseCholesky::Mode()) == "cholmod simplicial, AMD ordering");
+}
+
+// A larger block matrix whose AMD ordering is far from the identity: a ring of `blocks`
+// blocks, each also tied to the block `blocks / 2` ahead, with values that change with
+// `iteration` (as the LM loop refills H on its fixed pattern).
+BlockSparseMatrix<3> MakeRingWithChords(std::int64_t blocks, int iteration) {
+  std::vector<std::pair<std::int64_t, std::int64_t>> pairs;
+  for (std::int64_t j = 0; j < blocks; ++j) {
+    pairs.emplace_back(j, (j + 1) % blocks);
+    if (j % 3 == 0) pairs.emplace_back((j + blocks / 2) % blocks, j);  // either orientation
+  }
+  BlockSparseMatrix<3> matrix(blocks, pairs);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    Block3 block;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) {
+        block(r, c) = 0.3 * std::sin(0.7 * static_cast<double>(k) + 1.3 * r - 0.4 * c + 0.9 * iteration);
+      }
+    }
+    const std::int64_t i = std::min(pairs[k].first, pairs[k].second);
+    const std::int64_t j = std::max(pairs[k].first, pairs[k].second);
+    if (i != j) matrix.AddOffDiagonal(matrix.OffDiagonalSlot(i, j), block);
+  }
+  for (std::int64_t j = 0; j < blocks; ++j) {
+    Block3 diagonal = Block3::Identity() * (4.0 + std::cos(0.5 * static_cast<double>(j) + iteration));
+    diagonal(0, 1) = diagonal(1, 0) = 0.2;
+    diagonal(1, 2) = diagonal(2, 1) = -0.1 * iteration;
+    matrix.AddDiagonal(j, diagonal);
+  }
+  return matrix;
+}
+
+TEST_CASE("one analysis, many refactorisations and solves: each agrees with a dense LDLT") {
+  // The wrapper stores the matrix permuted once (docs/pose_graph.md); a wrong value map or a
+  // stale buffer shows as a wrong solution on some iteration, right-hand side or re-analysis.
+  SparseCholesky cholesky;
+  for (const std::int64_t blocks : {40, 17}) {  // a second Analyze on another pattern
+    INFO("blocks " << blocks);
+    REQUIRE_FALSE(cholesky.Analyze(MakeRingWithChords(blocks, 0).pattern()));
+    for (int iteration = 0; iteration < 6; ++iteration) {
+      INFO("iteration " << iteration);
+      const BlockSparseMatrix<3> matrix = MakeRingWithChords(blocks, iteration);
+      REQUIRE_FALSE(cholesky.Factorize(matrix.values()));
+      const Eigen::LDLT<Eigen::MatrixXd> ldlt(matrix.ToDense());
+      REQUIRE(ldlt.info() == Eigen::Success);
+      for (int shift = 0; shift < 3; ++shift) {
+        const Eigen::VectorXd rhs = MakeRhs(3 * blocks + shift).tail(3 * blocks);
+        Eigen::VectorXd sparse_solution;
+        REQUIRE_FALSE(cholesky.Solve(rhs, &sparse_solution));
+        const Eigen::VectorXd dense_solution = ldlt.solve(rhs);
+        CHECK((sparse_solution - dense_solution).norm() < 1e-12 * dense_solution.norm());
+      }
+    }
+  }
+}
+
+TEST_CASE("a failed factorisation leaves the wrapper usable for the next values") {
+  // The optimizer treats a non-positive-definite damped system as a rejected step and
+  // factors again with more damping on the same analysis.
+  SparseCholesky cholesky;
+  BlockSparseMatrix<3> matrix = MakeRingWithChords(20, 1);
+  REQUIRE_FALSE(cholesky.Analyze(matrix.pattern()));
+  matrix.values()[matrix.DiagonalIndex(31)] = -10.0;
+  REQUIRE(cholesky.Factorize(matrix.values()));
+  matrix = MakeRingWithChords(20, 1);
+  REQUIRE_FALSE(cholesky.Factorize(matrix.values()));
+  const Eigen::VectorXd rhs = MakeRhs(60);
+  Eigen::VectorXd sparse_solution;
+  REQUIRE_FALSE(cholesky.Solve(rhs, &sparse_solution));
+  const Eigen::VectorXd dense_solution = Eigen::LDLT<Eigen::MatrixXd>(matrix.ToDense()).solve(rhs);
+  CHECK((sparse_solution - dense_solution).norm() < 1e-12 * dense_solution.norm());
+}
+
+TEST_CASE("two wrappers on the same matrix give the same bits") {
+  const BlockSparseMatrix<3> matrix = MakeRingWithChords(40, 2);
+  const Eigen::VectorXd rhs = MakeRhs(120);
+  Eigen::VectorXd solutions[2];
+  for (Eigen::VectorXd& solution : solutions) {
+    SparseCholesky cholesky;
+    REQUIRE_FALSE(cholesky.Analyze(matrix.pattern()));
+    REQUIRE_FALSE(cholesky.Factorize(matrix.values()));
+    REQUIRE_FALSE(cholesky.Solve(rhs, &solution));
+  }
+  for (std::int64_t k = 0; k < rhs.size(); ++k) CHECK(solutions[0][k] == solutions[1][k]);
 }
 
 TEST_CASE("a matrix that is not positive definite is an error, not a crash") {
