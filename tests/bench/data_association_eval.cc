@@ -12,7 +12,8 @@
 // log-probability 0) plus the null, in the order of its later vertex (when it would arrive).
 // Usage: data_association_eval [--lazy|--dcs] [--random|--grouped] manhattan [SEED [COUNT...]]
 //        data_association_eval [--lazy|--dcs] rrr [FILE...]   (FILE relative to rrr_outliers/)
-// (--lazy / --dcs: one method only; --random / --grouped: one placement only.)
+// (--lazy / --dcs: one method only; --random / --grouped: one placement only; the tree's
+// --warm-iterations=N (LM iterations per re-solve), --gate-scale=X, --window=N.)
 // Wall times are printed for information (steady clock; this is a tool, not the core).
 #include <algorithm>
 #include <chrono>
@@ -199,6 +200,7 @@ void Header() {
 }
 
 struct Options {
+  DataAssociationParams tree;  // --warm-iterations=N, --gate-scale=X, --window=N override
   bool lazy = true;
   bool dcs = true;
   bool random = true;
@@ -233,7 +235,7 @@ int Manhattan(const Options& options, std::uint64_t seed, const std::vector<int>
       const std::string name =
           "manhattan " + std::to_string(count) + (count == 0 ? "" : grouped ? " grouped" : " random");
       if (options.lazy) {
-        const Verdict lazy = RunLazy(spoilt, DataAssociationParams{});
+        const Verdict lazy = RunLazy(spoilt, options.tree);
         Row(name, "lazy tree", spoilt, is_true, lazy, lazy.poses.empty() ? NAN : AlignedRms(lazy.poses, truth, has_truth));
       }
       if (options.dcs) {
@@ -354,7 +356,7 @@ int Rrr(const Options& options, std::vector<std::string> files) {
     if (dropped > 0) std::fprintf(stderr, "%s: %d self-loop edges dropped\n", file.c_str(), dropped);
     const std::string name = file.substr(file.find('/') + 1);
     if (options.lazy) {
-      const Verdict lazy = RunLazy(graph.value(), DataAssociationParams{});
+      const Verdict lazy = RunLazy(graph.value(), options.tree);
       Row(name, "lazy tree", graph.value(), is_true, lazy,
           b25b && !lazy.poses.empty() ? AlignedRms(lazy.poses, truth, has_truth) : NAN);
     }
@@ -382,11 +384,22 @@ int main(int argc, char** argv) {
       options.grouped = false;
     } else if (arg == "--grouped") {
       options.random = false;
+    } else if (arg.rfind("--warm-iterations=", 0) == 0) {
+      options.tree.optimizer.iterations_max = std::atoll(arg.c_str() + 18);
+    } else if (arg.rfind("--gate-scale=", 0) == 0) {
+      options.tree.gate_scale = std::atof(arg.c_str() + 13);
+    } else if (arg.rfind("--window=", 0) == 0) {
+      options.tree.backtrack_window = std::atoll(arg.c_str() + 9);
     } else {
       args.push_back(arg);
     }
   }
   const std::string mode = args.empty() ? "" : args[0];
+  std::string why;
+  if (!options.tree.IsValid(&why)) {
+    std::fprintf(stderr, "data association params: %s\n", why.c_str());
+    return 2;
+  }
   if (mode == "manhattan") {
     const std::uint64_t seed = args.size() > 1 ? std::strtoull(args[1].c_str(), nullptr, 10) : 1;
     std::vector<int> counts;
@@ -396,7 +409,7 @@ int main(int argc, char** argv) {
   }
   if (mode == "rrr") return Rrr(options, std::vector<std::string>(args.begin() + 1, args.end()));
   std::fprintf(stderr,
-               "usage: data_association_eval [--lazy|--dcs] [--random|--grouped] manhattan [SEED [COUNT...]]\n"
-               "       data_association_eval [--lazy|--dcs] rrr [FILE...]\n");
+               "usage: data_association_eval [OPTIONS] manhattan [SEED [COUNT...]] | [OPTIONS] rrr [FILE...]\n"
+               "options: --lazy | --dcs, --random | --grouped, --warm-iterations=N, --gate-scale=X, --window=N\n");
   return 2;
 }
