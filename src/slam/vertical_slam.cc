@@ -61,8 +61,12 @@ void VerticalSlam::AddHorizontal(TimeUs time_us, const Pose2& T_map_base, const 
 void VerticalSlam::MakeKey(const PlaneScan& scan) {
   key_ = scan;
   has_key_ = true;
-  // The key frame is rebuilt roll-free, so composing yaw and pitch never creeps into roll.
-  T_world_key_ = ToIsometry(FromIsometry(T_world_base_));
+  // The key keeps the full rotation, roll included: a vehicle turning on a grade rolls (yawed
+  // by psi on a grade g it rolls by g sin psi), and composing the next turn about the rolled
+  // floor normal is what gives the right pitch change. Rebuilding the key roll-free lost
+  // g * dpsi^2 / 2 of pitch per key (a left Riemann sum of the turn), which summed to +3 mrad
+  // and +0.21 m over the weaving 300 m grade (docs/vertical-slam.md).
+  T_world_key_ = T_world_base_;
   T_map_base_h_at_key_ = T_map_base_h_;
   u_horizontal_since_key_m_ = 0.0;
   T_key_base_plane_ = Pose2{};
@@ -85,7 +89,10 @@ VerticalSlamUpdate VerticalSlam::AddVerticalScan(TimeUs time_us, const LaserScan
   VerticalSlamUpdate update;
   ++stats_.scans;
   // Step 3 first: the guess is needed whatever happens to the scan.
-  const double forward_m = Between(T_map_base_h_at_scan_, T_map_base_h_).x_m;
+  // The horizontal estimate is a plan (2-D) estimate: the distance along the floor, which the
+  // plane's u measures, is the plan distance over cos(pitch) (0.125 % more on a 5 % grade).
+  const double forward_m =
+      Between(T_map_base_h_at_scan_, T_map_base_h_).x_m / std::cos(FromIsometry(T_world_base_).pitch_rad);
   T_map_base_h_at_scan_ = T_map_base_h_;
   Pose2 guess = T_key_base_plane_ * Pose2{forward_m, 0.0, 0.0};
   // The forward distance since the key comes from the horizontal estimate alone, never from

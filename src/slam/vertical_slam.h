@@ -62,7 +62,7 @@ Eigen::Isometry3d ToIsometry(const Pose3& pose);
 Pose3 FromIsometry(const Eigen::Isometry3d& T);
 
 struct VerticalSlamParams {
-  double key_distance_m = 0.5;     // forward motion that makes a new key (floor seen ~10 m ahead)
+  double key_distance_m = 4.0;     // forward motion that makes a new key (docs/vertical-slam.md: 0.5 m keys drifted)
   double key_pitch_rad = 0.02;     // ... or this pitch change (1.1 deg)
   double key_yaw_rad = 0.05;       // ... or this yaw: the plane then cuts the drift elsewhere
   PlaneMatchParams matcher;

@@ -12,7 +12,8 @@
 // error at the top of the grade, and counts.
 //   vertical_slam_eval [--horizontal slam2d|odometry|truth] [--no-wall-filter] [--no-floor-filter]
 //                      [--speed 0.5] [--weave 0.3] [--seed 1] [--grade-m 300] [--grade 0.05]
-//                      [--sigma 0.01] (laser range noise, m)
+//                      [--sigma 0.01] (laser range noise, m) [--key-distance 0.5] (m)
+//                      [--key-yaw 0.05] (rad)
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -44,6 +45,8 @@ struct Options {
   double grade_m = 300.0;
   double grade = 0.05;
   double sigma_m = 0.01;
+  double key_distance_m = VerticalSlamParams{}.key_distance_m;
+  double key_yaw_rad = VerticalSlamParams{}.key_yaw_rad;
 };
 
 Options Parse(int argc, char** argv) {
@@ -79,6 +82,10 @@ Options Parse(int argc, char** argv) {
       o.grade_m = std::atof(next());
     } else if (a == "--sigma") {
       o.sigma_m = std::atof(next());
+    } else if (a == "--key-distance") {
+      o.key_distance_m = std::atof(next());
+    } else if (a == "--key-yaw") {
+      o.key_yaw_rad = std::atof(next());
     } else if (a == "--grade") {
       o.grade = std::atof(next());
     } else {
@@ -115,6 +122,13 @@ int main(int argc, char** argv) {
   VerticalSlamParams params;
   params.filters.wall_filter = o.wall_filter;
   params.filters.floor_filter = o.floor_filter;
+  params.key_distance_m = o.key_distance_m;
+  params.key_yaw_rad = o.key_yaw_rad;
+  std::string why;
+  if (!params.IsValid(&why)) {
+    std::fprintf(stderr, "%s\n", why.c_str());
+    return 2;
+  }
   const Pose2 start = world.start();
   const double x0_m = start.x_m;
   const Pose3 T_world_start = vs_testing::TruthPose3(

@@ -40,7 +40,7 @@ struct DriveResult {
 
 DriveResult DriveRamp(const sim::World& world, double x_from_m, double x_to_m, double step_m,
                       double settled_from_m, double settled_to_m, std::uint64_t seed, double weave_m = 0.0,
-                      bool wall_filter = true) {
+                      bool wall_filter = true, double key_distance_m = VerticalSlamParams{}.key_distance_m) {
   sim::LaserParams laser;
   sim::Rng rng(seed);
   sim::OdometryModel odometry(sim::OdometryParams{}, 4);
@@ -54,6 +54,7 @@ DriveResult DriveRamp(const sim::World& world, double x_from_m, double x_to_m, d
       sim::VehiclePose3(world, plan, vs_testing::kVehicleLength_m, vs_testing::kVehicleWidth_m));
   VerticalSlamParams params;
   params.filters.wall_filter = wall_filter;
+  params.key_distance_m = key_distance_m;
   VerticalSlam slam(params, start);
   DriveResult result;
   Pose2 previous = plan;
@@ -89,18 +90,20 @@ TEST_CASE("On a simulated 5 % ramp the height and pitch follow the simulator's t
   CHECK(std::abs(r.z_error_end_m) <= 0.05);        // 3 % of the 1.5 m climbed
   CHECK(r.pitch_error_max_rad <= 3e-3);            // 6 % of the 50 mrad grade
   CHECK(r.stats.failures == 0);
-  CHECK(r.stats.keys >= 60);                       // the key chain really ran (0.5 m keys)
+  CHECK(r.stats.keys >= 8);                        // the key chain really ran (4 m keys)
 }
 
 // Weaving up the grade (yaw +-5.4 degrees), the vertical plane grazes the side walls 20-40 m
 // ahead; their crossings slide with every sideways step and turn, and the plane matcher takes
-// them for a face: the height drifts. With the wall-grazing filter it drifts less.
+// them for a face: the height drifts. With the wall-grazing filter it drifts less. Pinned to
+// 0.5 m keys, where it shows: with the default 4 m keys (and the key keeping its roll) both
+// stay within 0.04 m on this 60 m grade, without the filter 0.009 m, with it 0.032 m.
 TEST_CASE("The wall-grazing filter matters when the vehicle weaves up a grade") {
   vs_testing::RampSpec spec;
   spec.grade_m = 60.0;
   const sim::World world = vs_testing::RampWorld(spec);
-  const DriveResult with = DriveRamp(world, -5.0, 60.0, 0.0134, 3.0, 58.0, 7, 0.3, true);
-  const DriveResult without = DriveRamp(world, -5.0, 60.0, 0.0134, 3.0, 58.0, 7, 0.3, false);
+  const DriveResult with = DriveRamp(world, -5.0, 60.0, 0.0134, 3.0, 58.0, 7, 0.3, true, 0.5);
+  const DriveResult without = DriveRamp(world, -5.0, 60.0, 0.0134, 3.0, 58.0, 7, 0.3, false, 0.5);
   CHECK(with.stats.wall_filtered_scans > 1000);
   CHECK(without.stats.wall_filtered_scans == 0);
   // 1 m/s at 75 Hz, seed 7: -0.011 m with the filter, +0.114 m without.
