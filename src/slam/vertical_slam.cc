@@ -64,8 +64,9 @@ void VerticalSlam::MakeKey(const PlaneScan& scan) {
   // The key keeps the full rotation, roll included: a vehicle turning on a grade rolls (yawed
   // by psi on a grade g it rolls by g sin psi), and composing the next turn about the rolled
   // floor normal is what gives the right pitch change. Rebuilding the key roll-free lost
-  // g * dpsi^2 / 2 of pitch per key (a left Riemann sum of the turn), which summed to +3 mrad
-  // and +0.21 m over the weaving 300 m grade (docs/vertical-slam.md).
+  // about g * dpsi^2 / 2 of pitch per key (a left Riemann sum of the turn): with 4 m keys on
+  // the weaving 300 m grade, -0.66 m of height roll-free, +0.03 m with the roll kept
+  // (docs/vertical-slam.md).
   T_world_key_ = T_world_base_;
   T_map_base_h_at_key_ = T_map_base_h_;
   u_horizontal_since_key_m_ = 0.0;
