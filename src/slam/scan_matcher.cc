@@ -162,8 +162,29 @@ struct IcpRun {
   std::string failure;
 };
 
+// The prior's pull at T: d = Between(guess, T) as (dx_m, dy_m, dyaw_rad); the cost
+// d^T P d, times prior_row_sigma_m^2 so it sums with the unweighted rows. Its Jacobian for a
+// perturbation T * Exp(e) is taken as the identity (d is small: the guess is close).
+struct Prior {
+  Pose2 guess;
+  Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
+  bool active = false;
+};
+
+NormalSystem WithPrior(const NormalSystem& system, const Pose2& T, const Prior& prior,
+                       const ScanMatchParams& params) {
+  NormalSystem combined = system;
+  if (!prior.active) return combined;
+  const Pose2 d = Between(prior.guess, T);
+  const Eigen::Vector3d d_vec(d.x_m, d.y_m, d.yaw_rad);
+  const double w = params.prior_row_sigma_m * params.prior_row_sigma_m;
+  combined.H += w * prior.information;
+  combined.g += w * (prior.information * d_vec);
+  return combined;
+}
+
 IcpRun RunIcp(const ReferenceModel& model, const PointCloud2& scan, const Pose2& start,
-              double L_m, const ScanMatchParams& params) {
+              double L_m, const Prior& prior, const ScanMatchParams& params) {
   IcpRun run;
   run.T_ref_scan = start;
   double gate_m = params.correspondence_m_max;
@@ -177,12 +198,14 @@ IcpRun RunIcp(const ReferenceModel& model, const PointCloud2& scan, const Pose2&
                     std::to_string(gate_m) + " m";
       return run;
     }
-    run.degeneracy = Analyse(run.system, L_m, params);
-    if (run.degeneracy.count == 3) {
+    run.degeneracy = Analyse(run.system, L_m, params);  // the scan's own
+    const NormalSystem combined = WithPrior(run.system, run.T_ref_scan, prior, params);
+    const Degeneracy step_degeneracy = prior.active ? Analyse(combined, L_m, params) : run.degeneracy;
+    if (step_degeneracy.count == 3) {
       run.failure = "degenerate in all three directions: the scan constrains nothing";
       return run;
     }
-    const Eigen::Vector3d step_scaled = DegeneracyAwareStep(run.system, run.degeneracy, L_m);
+    const Eigen::Vector3d step_scaled = DegeneracyAwareStep(combined, step_degeneracy, L_m);
     run.T_ref_scan = run.T_ref_scan * Pose2{step_scaled(0), step_scaled(1), step_scaled(2) / L_m};
     const double rms_m = std::sqrt(run.system.sum_r2_m2 / run.system.rows);
     const double next_gate_m = std::clamp(params.gate_rms_factor * rms_m,
@@ -249,6 +272,24 @@ Eigen::Matrix3d Information(const IcpRun& run, double L_m, const ScanMatchParams
   return information;
 }
 
+// "Do not move along a degenerate direction" for the whole run, not only its last step:
+// early iterations (wide gate, far correspondences) may judge a direction strong that the
+// final fit leaves weak, and move along it -- in a corridor, towards the reference's own
+// pose, since every scan of a featureless corridor looks the same. The estimate steps back
+// to the guess along the final weak eigenvectors, so there it is the guess's (odometry's).
+Pose2 HoldWeakDirections(const IcpRun& run, const Pose2& guess, double L_m) {
+  if (run.degeneracy.count == 0) return run.T_ref_scan;
+  // e = the way back to the guess, in the final scan frame (where V lives), scaled; step
+  // back along its weak components only.
+  const Pose2 e = Between(run.T_ref_scan, guess);
+  const Eigen::Vector3d e_scaled(e.x_m, e.y_m, e.yaw_rad * L_m);
+  Eigen::Vector3d back_scaled = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) {
+    if (run.degeneracy.weak[k]) back_scaled += run.degeneracy.V.col(k) * run.degeneracy.V.col(k).dot(e_scaled);
+  }
+  return run.T_ref_scan * Pose2{back_scaled(0), back_scaled(1), back_scaled(2) / L_m};
+}
+
 ScanMatchResult Failure(const Pose2& guess, std::string why) {
   ScanMatchResult result;
   result.T_ref_scan = guess;
@@ -278,7 +319,7 @@ ScanMatchResult ToResult(const IcpRun& run, const PointCloud2& scan, const Pose2
     result.T_ref_scan = guess;  // the caller falls back on odometry
     return result;
   }
-  result.T_ref_scan = run.T_ref_scan;
+  result.T_ref_scan = HoldWeakDirections(run, guess, L_m);
   result.information = Information(run, L_m, params);
   return result;
 }
@@ -310,11 +351,19 @@ bool ScanMatchParams::IsValid(std::string* why) const {
   if (!(degenerate_sigma_m > 0.0)) return fail("degenerate_sigma_m must be > 0");
   if (!(poor_fit_inlier_fraction >= 0.0 && poor_fit_inlier_fraction <= 1.0))
     return fail("poor_fit_inlier_fraction must be in [0, 1]");
+  if (!(prior_row_sigma_m > 0.0)) return fail("prior_row_sigma_m must be > 0");
+  if (!(prior_chi2_max >= 0.0)) return fail("prior_chi2_max must be >= 0");
   return correlative.IsValid(why);
 }
 
 ScanMatchResult MatchScans(const PointCloud2& reference, const PointCloud2& scan,
                            const Pose2& T_ref_scan_guess, const ScanMatchParams& params) {
+  return MatchScansWithPrior(reference, scan, T_ref_scan_guess, Eigen::Matrix3d::Zero(), params);
+}
+
+ScanMatchResult MatchScansWithPrior(const PointCloud2& reference, const PointCloud2& scan,
+                                    const Pose2& T_ref_scan_guess, const Eigen::Matrix3d& prior_information,
+                                    const ScanMatchParams& params) {
   ADIT_CHECK(params.IsValid(nullptr));
   const Pose2& guess = T_ref_scan_guess;
   if (!std::isfinite(guess.x_m) || !std::isfinite(guess.y_m) || !std::isfinite(guess.yaw_rad)) {
@@ -327,6 +376,11 @@ ScanMatchResult MatchScans(const PointCloud2& reference, const PointCloud2& scan
                               ", reference " + std::to_string(reference_clean.size()) +
                               ", points_min " + std::to_string(params.points_min));
   }
+  if (!prior_information.allFinite()) return Failure(guess, "the prior information is not finite");
+  Prior prior;
+  prior.guess = guess;
+  prior.information = 0.5 * (prior_information + prior_information.transpose());
+  prior.active = !prior.information.isZero(0.0);
   ReferenceModel model(reference_clean);  // step 2
   ComputeNormals(params, &model);
   const double L_m = RotationLength(scan_clean, params);
@@ -338,19 +392,37 @@ ScanMatchResult MatchScans(const PointCloud2& reference, const PointCloud2& scan
     if (search.found) start = search.T_ref_scan;
     searched = true;
   }
-  IcpRun run = RunIcp(model, scan_clean, start, L_m, params);  // steps 4-5
+  // Steps 4-5 on the scan alone; then, if the prior agrees with that answer (chi2 of their
+  // difference in the prior's metric within prior_chi2_max), refined with the prior from
+  // there. Odometry that disagrees (a slip, or the Intel log's poor heading) is ignored
+  // rather than weighed: a Gaussian prior would drag the match off the walls.
+  const Prior no_prior;
+  IcpRun run = RunIcp(model, scan_clean, start, L_m, no_prior, params);
   if (!searched && params.correlative_on_poor_fit &&  // step 6
       (!run.failure.empty() || InlierFraction(run, scan_clean) < params.poor_fit_inlier_fraction)) {
     const CorrelativeSearchResult search =
         CorrelativeSearch(reference_clean, scan_clean, guess, params.correlative);
     if (search.found) {
-      IcpRun retry = RunIcp(model, scan_clean, search.T_ref_scan, L_m, params);
+      IcpRun retry = RunIcp(model, scan_clean, search.T_ref_scan, L_m, no_prior, params);
       if (Better(retry, run, scan_clean)) run = std::move(retry);
     }
     searched = true;
   }
+  bool prior_used = false;
+  if (prior.active && run.failure.empty()) {
+    const Pose2 d = Between(guess, run.T_ref_scan);
+    const Eigen::Vector3d d_vec(d.x_m, d.y_m, d.yaw_rad);
+    if (d_vec.dot(prior.information * d_vec) <= params.prior_chi2_max) {
+      IcpRun with_prior = RunIcp(model, scan_clean, run.T_ref_scan, L_m, prior, params);
+      if (with_prior.failure.empty()) {
+        run = std::move(with_prior);
+        prior_used = true;
+      }
+    }
+  }
   ScanMatchResult result = ToResult(run, scan_clean, guess, L_m, params);  // step 7
   result.used_correlative_search = searched;
+  result.used_prior = prior_used;
   return result;
 }
 

@@ -58,6 +58,13 @@ struct ScanMatchParams {
   bool correlative_always = false;       // search before ICP on every match (no odometry)
   bool correlative_on_poor_fit = true;   // search when ICP from the guess fits poorly
   double poor_fit_inlier_fraction = 0.5; // a clear miss: the Intel log's p10 is 0.67
+  // Weight of one residual row against a pose prior (MatchScansWithPrior): the rows of one
+  // wall are correlated, so each counts as a residual of this sigma, not the laser's 1-2 cm.
+  double prior_row_sigma_m = 0.05;
+  // The prior is applied only if the scan's own answer is within this chi2 of it. Off by
+  // default: a gate at 11.34 (3 dof, 99 %) threw away fr-clinic's gain (2.95 m against
+  // 0.47 m), since in a corridor the scan's answer is exactly the one that is wrong.
+  double prior_chi2_max = 1e9;
   CorrelativeSearchParams correlative;
 
   template <class V>
@@ -83,6 +90,7 @@ struct ScanMatchResult {
   double inlier_fraction = 0.0;      // scan points within inlier_distance_m at the end
   int correspondences = 0;           // scan points matched in the last iteration
   bool used_correlative_search = false;
+  bool used_prior = false;           // the prior agreed with the scan and was applied
   std::string failure;               // empty on success; else why the result is unusable
 
   bool ok() const { return failure.empty(); }
@@ -94,6 +102,17 @@ struct ScanMatchResult {
 // valid (checked).
 ScanMatchResult MatchScans(const PointCloud2& reference, const PointCloud2& scan,
                            const Pose2& T_ref_scan_guess, const ScanMatchParams& params);
+
+// As MatchScans, with a Gaussian prior on the pose: `prior_information` is the information of
+// T_ref_scan_guess (odometry's increment) for perturbations T_ref_scan_guess * Exp(dx_m, dy_m,
+// dyaw_rad) in the scan frame. ICP minimises sum r^2 / prior_row_sigma_m^2 + d^T P d with
+// d = Log(guess^-1 T), so where the scan constrains nothing (a corridor's axis) the pose
+// follows the guess, and where both constrain it the two are weighed. The degeneracy flags and
+// the returned information are the scan's own (the prior is the caller's to add). A zero
+// matrix is MatchScans.
+ScanMatchResult MatchScansWithPrior(const PointCloud2& reference, const PointCloud2& scan,
+                                    const Pose2& T_ref_scan_guess, const Eigen::Matrix3d& prior_information,
+                                    const ScanMatchParams& params);
 
 template <class V>
 void ScanMatchParams::VisitFields(V& v) {
@@ -115,6 +134,8 @@ void ScanMatchParams::VisitFields(V& v) {
   v.Field("correlative_always", correlative_always, "", "correlative search before every ICP");
   v.Field("correlative_on_poor_fit", correlative_on_poor_fit, "", "search when the fit is poor");
   v.Field("poor_fit_inlier_fraction", poor_fit_inlier_fraction, "", "inlier fraction of a poor fit");
+  v.Field("prior_row_sigma_m", prior_row_sigma_m, "m", "sigma of one residual row against a pose prior");
+  v.Field("prior_chi2_max", prior_chi2_max, "", "largest chi2 of the scan's answer against the prior that still uses it");
   v.Group("correlative", correlative, "coarse correlative search (slam/correlative_search.h)");
 }
 

@@ -50,6 +50,10 @@ bool Slam2dParams::IsValid(std::string* why) const {
       !(edge_sigma_rad_per_m >= 0.0)) {
     return fail("slam2d edge sigmas must be > 0 (per-metre parts >= 0)");
   }
+  if (!(odometry_sigma_m > 0.0) || !(odometry_sigma_rad > 0.0) || !(odometry_sigma_m_per_m >= 0.0) ||
+      !(odometry_sigma_rad_per_m >= 0.0) || !(odometry_sigma_rad_per_rad >= 0.0)) {
+    return fail("slam2d odometry sigmas must be > 0 (proportional parts >= 0)");
+  }
   if (!matcher.IsValid(why)) return false;
   if (!loop_closure.IsValid(why)) return false;
   return optimizer.IsValid(why);
@@ -71,6 +75,14 @@ Pose2 Slam2d::GuessIncrement() const {
   return increment_previous_;
 }
 
+Matrix3 Slam2d::OdometryInformation(const Pose2& increment) const {
+  const double length_m = std::hypot(increment.x_m, increment.y_m);
+  const double sigma_m = params_.odometry_sigma_m + params_.odometry_sigma_m_per_m * length_m;
+  const double sigma_rad = params_.odometry_sigma_rad + params_.odometry_sigma_rad_per_m * length_m +
+                           params_.odometry_sigma_rad_per_rad * std::abs(increment.yaw_rad);
+  return DiagonalInformation(sigma_m, sigma_rad);
+}
+
 Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountPose& T_base_sensor) {
   ADIT_CHECK(scans_.empty() || time_us >= scans_.back().time_us);
   Slam2dUpdate update;
@@ -84,7 +96,11 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
     const Pose2 T_front_guess = *T_front_previous_ * increment_guess;
     // Step 2: match against the recent key scans, in the newest key scan's frame.
     const Pose2& T_front_key = key_scans_.back().T_front_base;
-    const ScanMatchResult match = MatchScans(reference_, cloud_base, Between(T_front_key, T_front_guess), params_.matcher);
+    // With odometry, its increment is the prior: along what the scan leaves open it wins.
+    const Matrix3 prior = params_.odometry_prior && GuessFromOdometry() ? OdometryInformation(increment_guess)
+                                                                         : Matrix3::Zero().eval();
+    const ScanMatchResult match =
+        MatchScansWithPrior(reference_, cloud_base, Between(T_front_key, T_front_guess), prior, params_.matcher);
     if (match.ok()) {
       T_front_base = T_front_key * match.T_ref_scan;
       update.matched = true;

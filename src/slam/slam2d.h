@@ -52,6 +52,18 @@ struct Slam2dParams {
   double edge_sigma_m_per_m = 0.01;        // ... growing 1 % of the map's path length
   double edge_sigma_rad = 0.005;           // consecutive edge: yaw sigma at 0 m ...
   double edge_sigma_rad_per_m = 0.002;     // ... growing with path length
+  // Odometry as the matcher's prior (MatchScansWithPrior): the increment since the previous
+  // scan with these sigmas, so along a direction the scan does not fix (a corridor's axis)
+  // the motion is odometry's, and elsewhere the two are weighed.
+  bool odometry_prior = true;
+  double odometry_sigma_m = 0.005;         // per scan, constant part (per axis)
+  double odometry_sigma_m_per_m = 0.05;    // ... plus 5 % of the step's length
+  double odometry_sigma_rad = 0.002;       // per scan, constant part
+  // Heading: held by odometry at rest, free within centimetres of motion (0.5 rad at 5 cm).
+  // The Intel log's odometry heading is poor: a firm heading prior (0.02 rad/m) gave 5.9 m
+  // there, translation only 0.045 m (docs/notes-slam-accuracy.md).
+  double odometry_sigma_rad_per_m = 10.0;  // ... plus this per metre of the step
+  double odometry_sigma_rad_per_rad = 0.05;  // ... plus 5 % of the step's turn
   ScanMatchParams matcher;                 // scan-to-recent-scans matching
   LoopClosureParams loop_closure;
   OptimizerParams optimizer;
@@ -71,6 +83,12 @@ struct Slam2dParams {
     v.Field("edge_sigma_m_per_m", edge_sigma_m_per_m, "m/m", "consecutive edge translation sigma per metre");
     v.Field("edge_sigma_rad", edge_sigma_rad, "rad", "consecutive edge yaw sigma, constant part");
     v.Field("edge_sigma_rad_per_m", edge_sigma_rad_per_m, "rad/m", "consecutive edge yaw sigma per metre");
+    v.Field("odometry_prior", odometry_prior, "", "odometry's increment is the matcher's prior");
+    v.Field("odometry_sigma_m", odometry_sigma_m, "m", "odometry increment translation sigma, constant part");
+    v.Field("odometry_sigma_m_per_m", odometry_sigma_m_per_m, "m/m", "odometry translation sigma per metre of step");
+    v.Field("odometry_sigma_rad", odometry_sigma_rad, "rad", "odometry increment yaw sigma, constant part");
+    v.Field("odometry_sigma_rad_per_m", odometry_sigma_rad_per_m, "rad/m", "odometry yaw sigma per metre of step");
+    v.Field("odometry_sigma_rad_per_rad", odometry_sigma_rad_per_rad, "rad/rad", "odometry yaw sigma per radian of turn");
     v.Group("matcher", matcher, "scan-to-recent-scans matcher (slam/scan_matcher.h)");
     v.Group("loop_closure", loop_closure, "loop closure between local maps (slam/loop_closure.h)");
     v.Group("optimizer", optimizer, "pose graph optimiser (slam/pose_graph_optimizer.h)");
@@ -145,6 +163,8 @@ class Slam2d {
   };
 
   Pose2 GuessIncrement() const;
+  bool GuessFromOdometry() const { return odom_latest_ && odom_at_previous_scan_; }
+  Matrix3 OdometryInformation(const Pose2& increment) const;
   void RebuildReference();
   bool IsKeyScan(const Pose2& T_front_base) const;
   void AddKeyScan(const Pose2& T_front_base, const PointCloud2& cloud_base);

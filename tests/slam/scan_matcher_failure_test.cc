@@ -144,7 +144,7 @@ TEST_CASE("Parameters: defaults valid, every field described, bad values named")
   std::string why;
   REQUIRE(params.IsValid(&why));
   const ParamGroup tree = DescribeParams(params, "scan_matcher");
-  CHECK(tree.fields.size() == 18);
+  CHECK(tree.fields.size() == 20);
   REQUIRE(tree.groups.size() == 1);
   CHECK(tree.groups[0].fields.size() == 7);
   params.points_min = 2;

@@ -166,3 +166,52 @@ TEST_CASE("The room and the L-corridor are not degenerate; information is symmet
 
 }  // namespace
 }  // namespace adit
+
+namespace adit {
+namespace {
+
+// MatchScansWithPrior (odometry as the matcher's prior). A prior pulls the estimate towards
+// the guess in proportion to its information against the scan's: a weak one leaves a
+// well-constrained match where the scan puts it; a strong one holds it near the guess; in a
+// featureless corridor the axis follows the guess whatever the strength.
+TEST_CASE("A pose prior: weak leaves the scan's answer, strong holds the guess") {
+  const ScanMatchParams params;
+  const Pose2 truth{0.12, -0.08, 0.03};
+  const Pose2 guess{0.0, 0.0, 0.0};
+  const PointCloud2 reference = CastCloud(testing::Room(), Pose2{0.5, -0.2, 0.3});
+  const PointCloud2 scan = CastCloud(testing::Room(), Pose2{0.5, -0.2, 0.3} * truth);
+  const Eigen::Matrix3d weak = Eigen::Vector3d(1.0, 1.0, 1.0).asDiagonal();      // sigma 1 m, 1 rad
+  const Eigen::Matrix3d strong = Eigen::Vector3d(1e8, 1e8, 1e8).asDiagonal();    // sigma 0.1 mm
+  const ScanMatchResult free = MatchScansWithPrior(reference, scan, guess, weak, params);
+  REQUIRE(free.ok());
+  CHECK(ErrorOf(free.T_ref_scan, truth).translation_m < 0.01);
+  CHECK(ErrorOf(free.T_ref_scan, truth).yaw_rad < 0.003);
+  const ScanMatchResult held = MatchScansWithPrior(reference, scan, guess, strong, params);
+  CHECK(ErrorOf(held.T_ref_scan, guess).translation_m < 0.01);
+  CHECK(ErrorOf(held.T_ref_scan, guess).yaw_rad < 0.003);
+  // A zero prior is MatchScans.
+  const ScanMatchResult none = MatchScansWithPrior(reference, scan, guess, Eigen::Matrix3d::Zero(), params);
+  const ScanMatchResult plain = MatchScans(reference, scan, guess, params);
+  CHECK(none.T_ref_scan.x_m == plain.T_ref_scan.x_m);
+  CHECK(none.T_ref_scan.yaw_rad == plain.T_ref_scan.yaw_rad);
+}
+
+TEST_CASE("A pose prior in a featureless corridor: the axis follows the guess, the walls fix the rest") {
+  const ScanMatchParams params;
+  const PointCloud2 reference = CastCloud(testing::StraightCorridor(), Pose2{0.0, 0.3, 0.0});
+  const PointCloud2 scan = CastCloud(testing::StraightCorridor(), Pose2{0.4, 0.3, 0.0});
+  // The guess says 0.55 m along the axis (odometry over-reading), 4 cm off sideways.
+  const Pose2 guess{0.55, 0.04, 0.0};
+  // Firm along the axis (1 cm), loose across it and in yaw (10 cm, 0.03 rad): there the
+  // walls must win.
+  const Eigen::Matrix3d prior = Eigen::Vector3d(1e4, 1e2, 1e3).asDiagonal();
+  const ScanMatchResult r = MatchScansWithPrior(reference, scan, guess, prior, params);
+  REQUIRE(r.ok());
+  CHECK(r.degenerate);
+  CHECK(std::abs(r.T_ref_scan.x_m - guess.x_m) < 0.001);  // the axis is the guess's
+  CHECK(std::abs(r.T_ref_scan.y_m) < 0.005);               // the walls win across it
+  CHECK(std::abs(r.T_ref_scan.yaw_rad) < 0.002);
+}
+
+}  // namespace
+}  // namespace adit

@@ -185,3 +185,62 @@ TEST_CASE("slam2d: occupancy grid marks walls occupied and the corridor free") {
 
 }  // namespace
 }  // namespace adit::slam
+
+namespace adit::slam {
+namespace {
+
+// A straight corridor too long to see the ends of (scan_test_worlds.h): the scans fix the
+// lateral position and the heading but say nothing along the axis. Driven 40 m in 5 cm steps
+// with +-1 cm range noise and odometry that over-reads distance by 3 %: along the axis the
+// estimate can only follow the odometry, so the distance mapped must be the odometry's
+// (issue 4: "do not move along a degenerate direction"; Slam2d reported ~40 % of the
+// distance in the simulator's straight drift).
+struct CorridorRun {
+  Pose2 final_estimate;
+  double odometry_distance_m = 0.0;
+  Slam2dStats stats;
+};
+
+CorridorRun RunCorridor(double step_m, int steps, bool odometry_prior = true) {
+  const World world = adit::testing::StraightCorridor();
+  Slam2dParams params;
+  params.odometry_prior = odometry_prior;
+  Slam2d slam(params);
+  Pose2 truth{0.0, 0.3, 0.0};
+  Pose2 odometry;
+  CorridorRun run;
+  for (int i = 0; i <= steps; ++i) {
+    const TimeUs time_us = 1'000'000 + static_cast<TimeUs>(i) * 100'000;  // 10 Hz
+    if (i > 0) {
+      truth = truth * Pose2{step_m, 0.0, 0.0};
+      odometry = odometry * Pose2{1.03 * step_m, 0.0, 0.0};
+    }
+    slam.AddOdometry(time_us, Odometry{1, odometry.x_m, odometry.y_m, odometry.yaw_rad});
+    LaserScan scan = CastScan(world, truth);
+    for (std::size_t b = 0; b < scan.ranges_m.size(); ++b) scan.ranges_m[b] += Noise(i, static_cast<int>(b));
+    slam.AddScan(time_us, scan, MountPose{});
+  }
+  run.final_estimate = slam.T_map_base();
+  run.odometry_distance_m = odometry.x_m;
+  run.stats = slam.stats();
+  return run;
+}
+
+TEST_CASE("slam2d: in a featureless corridor the motion along the axis follows odometry") {
+  for (double step_m : {0.02, 0.05, 0.1}) {
+    const CorridorRun run = RunCorridor(step_m, static_cast<int>(std::lround(40.0 / step_m)));
+    INFO("step " << step_m << " m: estimate " << run.final_estimate.x_m << ", " << run.final_estimate.y_m
+                 << " m, yaw " << run.final_estimate.yaw_rad << " rad; odometry " << run.odometry_distance_m
+                 << " m; degenerate " << run.stats.degenerate << " of " << run.stats.scans);
+    // Measured: 40.27-40.61 m of odometry's 41.2 (before the odometry prior: 15.8, 29.6,
+    // 37.2 m, i.e. 38-90 %).
+    CHECK(std::abs(run.final_estimate.x_m - run.odometry_distance_m) < 0.03 * run.odometry_distance_m);
+    // Measured 0.12-0.29 m and 0.007-0.016 rad: a heading drift the noisy scans leave
+    // (a miss against the walls' own accuracy, docs/notes-slam-accuracy.md); a bound, not a goal.
+    CHECK(std::abs(run.final_estimate.y_m) < 0.5);
+    CHECK(std::abs(run.final_estimate.yaw_rad) < 0.03);
+  }
+}
+
+}  // namespace
+}  // namespace adit::slam
