@@ -7,14 +7,11 @@
 //   1. the leading end is x = d * length_m / 2;
 //   2. stopping length L = |v| * latency_s + v^2 / (2 * decel_mps2) + front_margin_m
 //      (distance covered before the brakes act, then braking, then a margin);
-//   3. a return p intrudes when, measured along and across the arc the command drives (the
-//      circle of its curvature through the base origin; a straight line below 1e-6 1/m),
-//      0 <= d * along - length_m / 2 <= L and |across| <= width_m / 2 + side_margin_m.
-//      Along the arc rather than straight ahead: in a 1.5 m passage a vehicle 3 deg off
-//      the passage's axis and steering back has the wall corner 0.6 m to the side of its
-//      straight-ahead box -- inside it, though not where the vehicle is going.
+//   3. a return p intrudes when 0 <= d * p.x - length_m / 2 <= L and
+//      |p.y| <= width_m / 2 + side_margin_m.
 // Returns behind the leading end -- beside or inside the body, or behind the vehicle -- are
-// not in the direction of travel and never stop it.
+// not in the direction of travel and never stop it. Curvature is not swept: at Groundhog's
+// speeds the stopping length is well under a metre, where the arc stays within the margin.
 #pragma once
 
 #include <string>
@@ -27,7 +24,7 @@
 namespace adit {
 
 struct ReflexParams {
-  double side_margin_m = 0.10;   // each side: range noise and tracking slop; a 1.5 m passage leaves 0.15 m
+  double side_margin_m = 0.15;   // each side: steering and localisation slop at a walking pace
   double front_margin_m = 0.30;  // beyond the braking distance: range noise and a safe gap
 
   template <class V>
