@@ -146,10 +146,11 @@ void Core::AfterDecision(const Observation& obs, SupervisorOutput* decision, Ste
 constexpr double kSweepMovedM = 1.0;
 
 // Plan, reflex stop, sweep, the same plan: without a count the vehicle would do that until the
-// time limit (narrow_passage). kReflexStopsMax stops on a path within kReflexRadiusM make
+// time limit (narrow_passage). kReflexStopsMax (8: three blocked some mathies seeds that
+// later sweeps freed) stops on a path within kReflexRadiusM make
 // the next plan fail, and explore blocks with the reason.
 constexpr double kReflexRadiusM = 0.5;
-constexpr int kReflexStopsMax = 3;
+constexpr int kReflexStopsMax = 8;
 
 void Core::PlanAfterSweep(const Observation& obs, SupervisorOutput* decision, StepOutput* out) {
   const std::optional<Pose2> pose = CurrentPose();
@@ -226,6 +227,19 @@ Command Core::Explore() {
   return FollowWidestGap(*last_horizontal_scan_, T_base_horizontal_, params_.vehicle, params_.gap_follower).command;
 }
 
+// The offset the retract steers to: the one recorded at the breadcrumb, only where both walls
+// are seen now and the vehicle fits on that line with 0.1 m to spare in the drift measured
+// now; else the centre. A crumb laid beside a cross-cut measured its "centre" across the
+// opening, and that offset applied to the drift's own centre (one wall and the width hint)
+// drove the rear into a wall (mathies seeds 14 and 16 of 100).
+namespace {
+double RetraceOffset(const WallCentring& now, double recorded_offset_m, const VehicleParams& vehicle) {
+  if (!std::isfinite(recorded_offset_m) || now.one_sided) return 0.0;
+  const double room_m = 0.5 * now.width_m - 0.5 * vehicle.width_m - 0.1;
+  return std::abs(recorded_offset_m) <= room_m ? recorded_offset_m : 0.0;
+}
+}  // namespace
+
 Command Core::Behave(MissionState state) {
   if (state == MissionState::kExplore) return Explore();
   const std::optional<Pose2> pose = CurrentPose();
@@ -239,7 +253,7 @@ Command Core::Behave(MissionState state) {
       if (const auto centring = MeasureWallCentring(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring,
                                                     corridor_width_m_)) {
         if (!centring->one_sided) corridor_width_m_ = centring->width_m;
-        const double target_m = std::isfinite(follow.target_wall_offset_m) ? follow.target_wall_offset_m : 0.0;
+        const double target_m = RetraceOffset(*centring, follow.target_wall_offset_m, params_.vehicle);
         const double curvature_inv_m = ReverseCentringCurvature(*centring, params_.wall_centring, target_m);
         follow.command.curvature_inv_m = curvature_inv_m;
         follow.command.speed_mps = -params_.route.retract_speed_mps /
