@@ -146,9 +146,9 @@ void Core::AfterDecision(const Observation& obs, SupervisorOutput* decision, Ste
 constexpr double kSweepMovedM = 1.0;
 
 // Plan, reflex stop, sweep, the same plan: without a count the vehicle would do that until the
-// time limit (narrow_passage). kReflexStopsMax (8: three blocked some mathies seeds that
-// later sweeps freed) stops on a path within kReflexRadiusM make
-// the next plan fail, and explore blocks with the reason.
+// time limit (narrow_passage). kReflexStopsMax stops on planned paths within kReflexRadiusM
+// make the next plan fail, and explore blocks with the reason (3 blocked mathies seeds that
+// later sweeps freed).
 constexpr double kReflexRadiusM = 0.5;
 constexpr int kReflexStopsMax = 8;
 
@@ -164,10 +164,11 @@ void Core::PlanAfterSweep(const Observation& obs, SupervisorOutput* decision, St
   // sweeps again where it stands, and two sweeps from one place leave the band unknown.
   const bool moved = have_previous_sweep_ && std::hypot(pose->x_m - previous_sweep_pose_.x_m,
                                                         pose->y_m - previous_sweep_pose_.y_m) >= kSweepMovedM;
-  const std::vector<terrain::Point3>* filler = nullptr;
-  if (have_previous_sweep_ && moved) filler = &previous_sweep_;
-  if (have_previous_sweep_ && !moved && have_older_sweep_) filler = &older_sweep_;
-  request.previous_sweep = filler;
+  if (moved) {
+    request.previous_sweep = &previous_sweep_;
+  } else if (have_older_sweep_) {
+    request.previous_sweep = &older_sweep_;  // have_older_sweep_ implies a previous one
+  }
   request.T_odom_base = *pose;
   request.corridor_yaw_rad = corridor_yaw_rad;
   nav::NavPlan plan;
@@ -180,7 +181,7 @@ void Core::PlanAfterSweep(const Observation& obs, SupervisorOutput* decision, St
     plan = nav::PlanAhead(request, params_.nav, params_.vehicle, astar_workspace_.get());
   }
   if (!sweep_.points().empty()) {
-    if (have_previous_sweep_ && moved) {
+    if (moved) {
       older_sweep_ = std::move(previous_sweep_);
       have_older_sweep_ = true;
     }
@@ -230,8 +231,8 @@ Command Core::Explore() {
 // The offset the retract steers to: the one recorded at the breadcrumb, only where both walls
 // are seen now and the vehicle fits on that line with 0.1 m to spare in the drift measured
 // now; else the centre. A crumb laid beside a cross-cut measured its "centre" across the
-// opening, and that offset applied to the drift's own centre (one wall and the width hint)
-// drove the rear into a wall (mathies seeds 14 and 16 of 100).
+// opening; applied to the drift's own centre (one wall and the width hint) it steers toward
+// a rib.
 namespace {
 double RetraceOffset(const WallCentring& now, double recorded_offset_m, const VehicleParams& vehicle) {
   if (!std::isfinite(recorded_offset_m) || now.one_sided) return 0.0;

@@ -94,6 +94,7 @@ void UpdateGas(Step& st) {
     }
   }
 }
+
 // T13's count: one stroke of the tilt unit, monotonic within tilt_tolerance_rad and without
 // a jump of more than 4 line spacings of a minimal sweep (4 (max - min) / tilt_frames_min:
 // 8 deg at the defaults, 16 dropped lines of the simulator's). A frame that turns back or
@@ -120,7 +121,6 @@ void CountTiltFrame(Step& st) {
   s.tilt_rad_last = tilt;
   ++s.tilt_frames;
 }
-
 
 void UpdateLaserAndTilt(Step& st) {
   const TimeUs now = st.obs.time_us;
