@@ -1,5 +1,6 @@
 #include "control/safety_reflex.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "base/reason_text.h"
@@ -21,6 +22,27 @@ double StoppingLength(double speed_mps, const VehicleParams& vehicle, const Refl
   return v * vehicle.latency_s + v * v / (2.0 * vehicle.decel_mps2) + params.front_margin_m;
 }
 
+namespace {
+
+// The base pose after driving signed arc length s_m on curvature k_inv_m (step 2).
+Pose2 PoseOnArc(double s_m, double k_inv_m) {
+  const double turn_rad = k_inv_m * s_m;
+  if (std::abs(turn_rad) < 1e-9) return Pose2{s_m, 0.5 * k_inv_m * s_m * s_m, turn_rad};
+  return Pose2{std::sin(turn_rad) / k_inv_m, (1.0 - std::cos(turn_rad)) / k_inv_m, turn_rad};
+}
+
+// Distance from p to the body rectangle at `pose` (step 3): > 0 outside, <= 0 on or inside.
+double ClearanceFromBody(const Point2& p, const Pose2& pose, double half_length_m, double half_width_m) {
+  const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
+  const double dx = p.x_m - pose.x_m, dy = p.y_m - pose.y_m;
+  const double along_m = std::abs(c * dx + s * dy) - half_length_m;
+  const double across_m = std::abs(-s * dx + c * dy) - half_width_m;
+  if (along_m <= 0.0 && across_m <= 0.0) return std::max(along_m, across_m);
+  return std::hypot(std::max(along_m, 0.0), std::max(across_m, 0.0));
+}
+
+}  // namespace
+
 ReflexResult ApplySafetyReflex(const Command& desired, const std::vector<Point2>& points_base,
                                const VehicleParams& vehicle, const ReflexParams& params) {
   ReflexResult result;
@@ -29,28 +51,49 @@ ReflexResult ApplySafetyReflex(const Command& desired, const std::vector<Point2>
   if (desired.stop || !(desired.speed_mps > 0.0 || desired.speed_mps < 0.0)) return result;
 
   const double direction = desired.speed_mps > 0.0 ? 1.0 : -1.0;
+  const double k_inv_m = std::isfinite(desired.curvature_inv_m) ? desired.curvature_inv_m : 0.0;
   const double half_length_m = 0.5 * vehicle.length_m;
-  const double half_width_m = 0.5 * vehicle.width_m + params.side_margin_m;
+  const double half_width_m = 0.5 * vehicle.width_m;
   result.envelope_length_m = StoppingLength(desired.speed_mps, vehicle, params);
 
+  // Step 2's samples: at most kStepM apart, so a return cannot slip between two poses by
+  // more than a few millimetres of clearance.
+  constexpr double kStepM = 0.02;
+  // Step 4's "closer than now": more than range noise's share of a return's wobble between
+  // two samples, so a wall alongside at a constant distance never fires.
+  constexpr double kApproachM = 0.005;
+  const int samples = std::max(1, static_cast<int>(std::ceil(result.envelope_length_m / kStepM)));
+  std::vector<Pose2> poses;
+  poses.reserve(static_cast<std::size_t>(samples));
+  for (int i = 1; i <= samples; ++i) {
+    poses.push_back(PoseOnArc(direction * result.envelope_length_m * i / samples, k_inv_m));
+  }
+
+  double first_contact_m = 0.0;  // arc length at which the fired return first intrudes
   for (const Point2& p : points_base) {
-    const double ahead_m = direction * p.x_m - half_length_m;  // step 1
-    const bool inside = ahead_m >= 0.0 && ahead_m <= result.envelope_length_m &&
-                        std::abs(p.y_m) <= half_width_m;    // step 3
-    if (inside && (!result.fired || ahead_m < result.gap_m)) {
-      result.fired = true;
-      result.gap_m = ahead_m;
-      result.nearest_point_base = p;
+    const double now_m = ClearanceFromBody(p, Pose2{0.0, 0.0, 0.0}, half_length_m, half_width_m);
+    for (int i = 0; i < samples; ++i) {
+      const double then_m = ClearanceFromBody(p, poses[static_cast<std::size_t>(i)], half_length_m, half_width_m);
+      // Step 4: closer than the margin, and closer than now (a wall alongside is not hit).
+      if (!(then_m < params.side_margin_m && then_m < now_m - kApproachM)) continue;
+      const double along_m = result.envelope_length_m * (i + 1) / samples;
+      if (!result.fired || along_m < first_contact_m || (along_m == first_contact_m && now_m < result.gap_m)) {
+        result.fired = true;
+        first_contact_m = along_m;
+        result.gap_m = now_m;
+        result.nearest_point_base = p;
+      }
+      break;
     }
   }
   if (result.fired) {
     result.command.speed_mps = 0.0;
     result.command.stop = true;
-    result.reason = "return " + Fixed2(result.gap_m) + " m ahead of the " +
-                    (direction > 0.0 ? "front" : "rear") + " (y " +
-                    Fixed2(result.nearest_point_base.y_m) + " m), inside the " +
-                    Fixed2(result.envelope_length_m) + " m stopping envelope at " +
-                    Fixed2(desired.speed_mps) + " m/s";
+    result.reason = "return " + Fixed2(result.gap_m) + " m from the body (x " + Fixed2(result.nearest_point_base.x_m) + ", y " + Fixed2(result.nearest_point_base.y_m) +
+                    " m) comes within " + Fixed2(params.side_margin_m) + " m of it " +
+                    (direction > 0.0 ? "driving" : "reversing") + " the " +
+                    Fixed2(result.envelope_length_m) + " m stopping envelope at " + Fixed2(desired.speed_mps) +
+                    " m/s, curvature " + Fixed2(k_inv_m) + " 1/m";
   }
   return result;
 }
