@@ -115,12 +115,11 @@ Search RunSearch(const Lattice& lattice, std::uint32_t start, const Point2& goal
       const int nx = ix + move.dx, ny = iy + move.dy;
       const std::int64_t nk = (k + move.dk + cs.headings) % cs.headings;
       if (!cs.Contains(nx, ny)) continue;
-      const std::uint32_t c = cs.At(nk, nx, ny);
-      if (c == kInfinite) continue;
+      if (cs.At(nk, nx, ny) == kInfinite) continue;
       const std::uint32_t next = lattice.Index(nx, ny, nk);
       AStarWorkspace::Slot& slot = slots[next];
       if (slot.stamp == closed) continue;
-      const double g_next = g_top + move.length_m * (1.0 + params.cost_weight * static_cast<double>(c) / cs.cost_norm);
+      const double g_next = g_top + MoveCost(cs, params, move, nk, nx, ny);
       if (slot.stamp == seen && !(g_next < slot.g)) continue;
       slot = {g_next, top.index, seen};
       const double h = heuristic(nx, ny);
@@ -153,6 +152,13 @@ PlanResult Fail(PlanResult result, PlanFailure failure, const std::string& why) 
 
 }  // namespace
 
+double MoveCost(const CSpace& cs, const AStarParams& params, const LatticeMove& move, std::int64_t heading, int ix,
+                int iy) {
+  const double cost = static_cast<double>(cs.At(heading, ix, iy)) / cs.cost_norm;
+  const double near = std::max(0.0, 1.0 - cs.ClearanceM(heading, ix, iy) / params.clearance_m);
+  return move.length_m * (1.0 + params.cost_weight * cost + params.clearance_weight * near);
+}
+
 bool AStarParams::IsValid(std::string* why) const {
   auto fail = [why](const char* text) {
     if (why != nullptr) *why = text;
@@ -160,6 +166,8 @@ bool AStarParams::IsValid(std::string* why) const {
   };
   if (!(step_m > 0 && step_m <= 10)) return fail("astar.step_m must be in (0, 10]");
   if (!(cost_weight >= 0 && cost_weight <= 1000)) return fail("astar.cost_weight must be in [0, 1000]");
+  if (!(clearance_m > 0 && clearance_m <= 10)) return fail("astar.clearance_m must be in (0, 10]");
+  if (!(clearance_weight >= 0 && clearance_weight <= 1000)) return fail("astar.clearance_weight must be in [0, 1000]");
   if (!(expansions_max >= 1 && expansions_max <= 100'000'000)) return fail("astar.expansions_max must be in [1, 1e8]");
   if (!(goal_radius_m >= 0 && goal_radius_m <= 100)) return fail("astar.goal_radius_m must be in [0, 100]");
   if (!(goal_growth_m > 0 && goal_growth_m <= 100)) return fail("astar.goal_growth_m must be in (0, 100]");

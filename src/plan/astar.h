@@ -7,7 +7,11 @@
 //      defaults, below Groundhog's 0.8). Offsets are rounded to cells; a move's length is its
 //      rounded offset's Euclidean length.
 //   2. A move is allowed when its end state is not in collision (C-space finite); its cost is
-//      length_m * (1 + cost_weight * cost / cost_norm). Only end states are checked: a move
+//      length_m * (1 + cost_weight * cost / cost_norm
+//                    + clearance_weight * max(0, 1 - clearance / clearance_m)),
+//      clearance being the end state's distance to collision at its heading (plan/cspace.h
+//      step 5): a path pays for running within clearance_m of a wall, so it keeps to the
+//      middle where there is room and lines up before a narrow mouth. Only end states are checked: a move
 //      (0.3 m) is far shorter than the footprint (2 m), so consecutive footprints overlap.
 //   3. Goal: a cell whose centre is within goal_radius_m of the goal point, at a heading
 //      within goal_heading_tolerance_rad of the goal yaw (pi, the default: any heading;
@@ -34,6 +38,8 @@ namespace adit::plan {
 struct AStarParams {
   double step_m = 0.3;                  // step 1: 3 cells, turns of 11.25 deg per step stay under 0.8 1/m
   double cost_weight = 4.0;             // step 2: a footprint at full cost costs 5x a flat metre
+  double clearance_m = 0.8;             // step 2: closer to collision than this costs extra
+  double clearance_weight = 1.5;        // step 2: at the collision edge a metre costs 2.5x
   std::int64_t expansions_max = 400'000;  // step 4: per search; the 20 x 20 m, 32-heading lattice has 1.28 M states
   double goal_radius_m = 0.5;           // step 3: first goal region
   double goal_growth_m = 0.5;           // step 5
@@ -45,6 +51,8 @@ struct AStarParams {
   void VisitFields(V& v) {
     v.Field("step_m", step_m, "m", "lattice move length");
     v.Field("cost_weight", cost_weight, "", "extra cost per metre of a footprint at full cost");
+    v.Field("clearance_m", clearance_m, "m", "distance to collision below which a state costs extra");
+    v.Field("clearance_weight", clearance_weight, "", "extra cost per metre at the collision edge");
     v.Field("expansions_max", expansions_max, "", "expansion budget of one search");
     v.Field("goal_radius_m", goal_radius_m, "m", "first goal region radius");
     v.Field("goal_growth_m", goal_growth_m, "m", "goal radius growth after a failed search");
@@ -64,6 +72,10 @@ struct LatticeMove {
 
 // The moves of heading k of K (step 1), in a fixed order.
 std::vector<LatticeMove> LatticeMoves(std::int64_t heading, std::int64_t headings, double step_m, double cell_m);
+
+// Step 2's cost of `move` ending at state (ix, iy, heading), which must not be in collision.
+double MoveCost(const CSpace& cs, const AStarParams& params, const LatticeMove& move, std::int64_t heading, int ix,
+                int iy);
 
 enum class PlanFailure {
   kNone,

@@ -37,6 +37,32 @@ void AddRuns(const std::vector<KernelRun>& runs, const std::vector<std::uint32_t
   }
 }
 
+// Step 5 for one layer: two raster passes of the (3, 4) chamfer. Outside the map is collision,
+// so a cell on the border is at most 3 from it.
+void ChamferClearance(const std::uint32_t* cost, int width, int height, std::uint8_t* clearance) {
+  auto at = [&](int x, int y) -> int {
+    if (x < 0 || y < 0 || x >= width || y >= height) return 0;
+    return clearance[static_cast<std::size_t>(y) * width + x];
+  };
+  auto relax = [&](int x, int y, int best) {
+    std::uint8_t& c = clearance[static_cast<std::size_t>(y) * width + x];
+    c = static_cast<std::uint8_t>(std::min<int>(c, std::min<int>(best, kClearanceMax)));
+  };
+  for (std::size_t i = 0; i < static_cast<std::size_t>(width) * height; ++i) {
+    clearance[i] = cost[i] == kInfinite ? 0 : kClearanceMax;
+  }
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      relax(x, y, std::min({at(x - 1, y) + 3, at(x, y - 1) + 3, at(x - 1, y - 1) + 4, at(x + 1, y - 1) + 4}));
+    }
+  }
+  for (int y = height - 1; y >= 0; --y) {
+    for (int x = width - 1; x >= 0; --x) {
+      relax(x, y, std::min({at(x + 1, y) + 3, at(x, y + 1) + 3, at(x + 1, y + 1) + 4, at(x - 1, y + 1) + 4}));
+    }
+  }
+}
+
 }  // namespace
 
 Outcome<CSpace> BuildCSpace(const terrain::Grid2<std::int32_t>& cost_grid, const FootprintParams& params,
@@ -92,6 +118,11 @@ Outcome<CSpace> BuildCSpace(const terrain::Grid2<std::int32_t>& cost_grid, const
         out[x] = sum[x] >= blocked ? kInfinite : body * sum[x] + wheel_extra * sum_wheel[x];
       }
     }
+  }
+  cspace.clearance.assign(cspace.cost.size(), 0);
+  const std::size_t layer_cells = cost_grid.size();
+  for (std::size_t layer = 0; layer < kernels.size(); ++layer) {
+    ChamferClearance(&cspace.cost[layer * layer_cells], cspace.width, cspace.height, &cspace.clearance[layer * layer_cells]);
   }
   return cspace;
 }

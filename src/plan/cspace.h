@@ -11,6 +11,13 @@
 //      its wheel runs (two reads per run). S >= B: kInfinite. Otherwise
 //      cost = body_weight * S + (wheel_weight - body_weight) * S_wheel, which is the weighted
 //      sum of every cell under the footprint.
+//   5. Clearance per layer and cell: the (3, 4) chamfer distance, in thirds of a cell, to the
+//      nearest cell in collision at that heading (cells outside the map count as collision),
+//      capped at kClearanceMax. A* charges for states near collision (plan/astar.h step 2),
+//      so paths keep off walls and line up before a narrow mouth instead of grazing its
+//      corner at the C-space's 0.1 m resolution (Nav2's inflation layer does this for 2-D
+//      costmaps). Chamfer, not exact Euclidean: diagonal 4/3 vs sqrt(2) is within 6 %, in
+//      two integer passes.
 // Integers throughout, so the C-space is exact and the same on every compiler; the runs'
 // inner loops run along x and vectorise.
 #pragma once
@@ -27,6 +34,7 @@
 namespace adit::plan {
 
 constexpr std::uint32_t kInfinite = std::numeric_limits<std::uint32_t>::max();
+constexpr std::uint8_t kClearanceMax = 255;  // step 5's cap: 85 cells
 
 struct CSpace {
   std::int64_t headings = 0;  // K; heading k reads layer k % (K / 2) (footprint_kernel.h step 4)
@@ -37,12 +45,18 @@ struct CSpace {
   double origin_y_m = 0.0;
   std::uint32_t cost_norm = 1;       // the largest finite cost: every cell at the largest cost
   std::vector<std::uint32_t> cost;   // [layer][y][x], kInfinite in collision
+  std::vector<std::uint8_t> clearance;  // [layer][y][x], step 5: thirds of a cell, 0 in collision
 
   std::int64_t layers() const { return headings / 2; }
   bool Contains(int ix, int iy) const { return ix >= 0 && iy >= 0 && ix < width && iy < height; }
   std::uint32_t At(std::int64_t heading, int ix, int iy) const {
     const std::int64_t layer = heading % layers();
     return cost[(static_cast<std::size_t>(layer) * height + iy) * width + ix];
+  }
+  // Step 5's distance to collision in metres.
+  double ClearanceM(std::int64_t heading, int ix, int iy) const {
+    const std::int64_t layer = heading % layers();
+    return clearance[(static_cast<std::size_t>(layer) * height + iy) * width + ix] * (cell_m / 3.0);
   }
 };
 

@@ -59,8 +59,14 @@ Grid2<std::int32_t> PatternGrid(std::uint32_t seed, std::uint32_t wall_every) {
   return grid;
 }
 
-double MoveCost(const CSpace& cs, const LatticeMove& move, std::uint32_t c, const AStarParams& params) {
-  return move.length_m * (1.0 + params.cost_weight * static_cast<double>(c) / cs.cost_norm);
+
+// The header's step 2, written out again: the search's own MoveCost is not used here, so a
+// wrong formula there shows as a cost difference.
+double MoveCost(const CSpace& cs, const LatticeMove& move, std::int64_t k, int ix, int iy, const AStarParams& params) {
+  const std::size_t i = (static_cast<std::size_t>(k % (cs.headings / 2)) * cs.height + iy) * cs.width + ix;
+  const double clearance_m = cs.clearance[i] * cs.cell_m / 3.0;
+  return move.length_m * (1.0 + params.cost_weight * static_cast<double>(cs.cost[i]) / cs.cost_norm +
+                          params.clearance_weight * std::max(0.0, 1.0 - clearance_m / params.clearance_m));
 }
 
 // Brute force: Dijkstra from (sx, sy, sk) over every state, then the cheapest goal state.
@@ -83,7 +89,7 @@ double DijkstraCost(const CSpace& cs, int sx, int sy, std::int64_t sk, const Poi
       const std::int64_t nk = (k + move.dk + k_n) % k_n;
       if (!cs.Contains(nx, ny) || cs.At(nk, nx, ny) == kInfinite) continue;
       const std::int64_t next = (nk * h + ny) * w + nx;
-      const double nd = d + MoveCost(cs, move, cs.At(nk, nx, ny), params);
+      const double nd = d + MoveCost(cs, move, nk, nx, ny, params);
       if (nd < dist[next]) {
         dist[next] = nd;
         queue.push({nd, next});
@@ -116,7 +122,7 @@ double PathCost(const CSpace& cs, const PlanResult& result, const AStarParams& p
     bool matched = false;
     for (const LatticeMove& move : LatticeMoves(a.heading, cs.headings, params.step_m, cs.cell_m)) {
       if (a.ix + move.dx == b.ix && a.iy + move.dy == b.iy && (a.heading + move.dk + cs.headings) % cs.headings == b.heading) {
-        cost += MoveCost(cs, move, cs.At(b.heading, b.ix, b.iy), params);
+        cost += MoveCost(cs, move, b.heading, b.ix, b.iy, params);
         matched = true;
         break;
       }
@@ -150,6 +156,29 @@ TEST_CASE("A* finds the same optimal cost as brute-force Dijkstra on small C-spa
     ++compared;
   }
   CHECK(compared >= 6);  // at least two with walls
+}
+
+TEST_CASE("paths keep off the walls where the corridor has room, and only when asked") {
+  // A 6 x 1.6 m corridor (walls along its long sides); start 0.35 m from the lower wall.
+  Grid2<std::int32_t> grid(60, 16, 0.1, 0.0, 0.0, 0);
+  for (int ix = 0; ix < 60; ++ix) grid.At(ix, 0) = grid.At(ix, 15) = kCostBlocked;
+  const CSpace cs = Build(grid);
+  AStarParams params = OneRadius(0.3);
+  params.clearance_m = 0.5;
+  const Pose2 start{0.55, 0.45, 0.0};
+  const Point2 goal{5.45, 0.45};  // also 0.35 m from the lower wall
+  auto largest_offset_m = [&](const AStarParams& p) {
+    const PlanResult result = PlanPath(cs, start, goal, p);
+    INFO(result.why);
+    REQUIRE(result.ok);
+    double offset_m = 0.0;  // furthest the path gets from the wall-hugging line y = 0.45
+    for (const PathState& s : result.path) offset_m = std::max(offset_m, s.y_m - 0.45);
+    return offset_m;
+  };
+  params.clearance_weight = 0.0;
+  CHECK(largest_offset_m(params) < 0.05);  // the straight line along the wall is cheapest
+  params.clearance_weight = 2.0;
+  CHECK(largest_offset_m(params) > 0.2);  // now it pays to move toward the middle (y 0.8)
 }
 
 TEST_CASE("a goal blocked at radius r is found after the region grows") {
@@ -232,7 +261,7 @@ TEST_CASE("plan params: defaults are valid, every field is described, bad values
   std::string why;
   CHECK(params.IsValid(&why));
   const ParamGroup group = DescribeParams(params, "astar");
-  CHECK(group.fields.size() == 8);
+  CHECK(group.fields.size() == 10);
   FootprintParams footprint;
   CHECK(DescribeParams(footprint, "footprint").fields.size() == 4);
   params.goal_radius_m_max = 0.1;  // below goal_radius_m

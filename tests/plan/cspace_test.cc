@@ -107,4 +107,45 @@ TEST_CASE("c-space rejects invalid footprint params") {
   CHECK(cspace.error().message.find("headings") != std::string::npos);
 }
 
+TEST_CASE("clearance is the (3, 4) chamfer distance to the nearest collision at each heading") {
+  // A 40 x 30 grid with a blocked block and a blocked diagonal line: collisions of every shape.
+  Grid2<std::int32_t> grid = FlatGrid(40, 30);
+  for (int iy = 12; iy < 16; ++iy) {
+    for (int ix = 18; ix < 21; ++ix) grid.At(ix, iy) = kCostBlocked;
+  }
+  for (int i = 0; i < 8; ++i) grid.At(5 + i, 20 + i / 2) = kCostBlocked;
+  FootprintParams params;
+  params.headings = 32;
+  VehicleParams small;
+  small.length_m = 0.6;
+  small.width_m = 0.4;
+  Outcome<CSpace> built = BuildCSpace(grid, params, small);
+  REQUIRE(built.ok());
+  const CSpace& cs = built.value();
+  REQUIRE(cs.clearance.size() == cs.cost.size());
+  int checked = 0, free_cells = 0;
+  for (std::int64_t layer = 0; layer < cs.layers(); layer += 3) {
+    for (int iy = 0; iy < cs.height; ++iy) {
+      for (int ix = 0; ix < cs.width; ++ix) {
+        // Brute force: every collision cell of the layer, and the cells just off the map.
+        int best = kClearanceMax;
+        for (int y = -1; y <= cs.height; ++y) {
+          for (int x = -1; x <= cs.width; ++x) {
+            if (cs.Contains(x, y) && cs.At(layer, x, y) != kInfinite) continue;
+            const int dx = std::abs(x - ix), dy = std::abs(y - iy);
+            best = std::min(best, 3 * std::max(dx, dy) + std::min(dx, dy));
+          }
+        }
+        const std::size_t i = (static_cast<std::size_t>(layer) * cs.height + iy) * cs.width + ix;
+        CHECK(static_cast<int>(cs.clearance[i]) == best);
+        if (best > 0) ++free_cells;
+        ++checked;
+      }
+    }
+  }
+  CHECK(checked == 6 * 40 * 30);
+  CHECK(free_cells > checked / 2);
+  CHECK(cs.ClearanceM(0, 20, 5) == Approx(0.1 * cs.clearance[5 * 40 + 20] / 3.0));
+}
+
 }  // namespace adit::plan
