@@ -5,6 +5,7 @@ add_library(adit_nav STATIC
   corridor_direction.cc
   navigator.cc
   path_follower.cc
+  path_smoothing.cc
   sweep_cloud.cc
 )
 target_link_libraries(adit_nav PUBLIC adit_base adit_terrain adit_plan adit_control Eigen3::Eigen)

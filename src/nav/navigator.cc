@@ -1,4 +1,5 @@
 #include "nav/navigator.h"
+#include "nav/path_smoothing.h"
 
 #include <cmath>
 
@@ -120,6 +121,7 @@ bool NavigatorParams::IsValid(std::string* why) const {
   }
   if (!(centre_reach_m > 0.0 && centre_reach_m <= 10.0)) return fail("centre_reach_m must be in (0, 10]");
   if (!(start_tolerance_m >= 0.0 && start_tolerance_m <= 1.0)) return fail("start_tolerance_m must be in [0, 1]");
+  if (!(smooth_half_window >= 0 && smooth_half_window <= 10)) return fail("smooth_half_window must be in [0, 10]");
   if (!(length_margin_m >= 0.0 && length_margin_m <= 5.0)) return fail("length_margin_m must be in [0, 5]");
   if (!(first_sweep_blind_m >= 0.0 && std::isfinite(first_sweep_blind_m))) return fail("first_sweep_blind_m must be >= 0");
   if (!terrain.IsValid(&sub)) return fail("terrain: " + sub);
@@ -226,6 +228,7 @@ NavPlan PlanWithMargin(const PlanRequest& request, const NavigatorParams& params
     plan.path.push_back(next);
   }
   if (plan.path.size() < 2) return Fail(plan, "the path has no move: the goal region holds the start");
+  plan.path = SmoothPath(plan.path, static_cast<int>(params.smooth_half_window));
   plan.ok = true;
   return plan;
 }

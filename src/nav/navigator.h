@@ -24,6 +24,8 @@
 //      beside it (the map and the pose disagree by a cell or two). C-space (plan/cspace.h) and A* (plan/astar.h) from the vehicle's pose to the point
 //      goal_ahead_m ahead along the corridor direction (nav/corridor_direction.h; the
 //      vehicle's heading when there is no estimate). A* grows the goal region on failure.
+//      The path is smoothed (nav/path_smoothing.h) so the follower does not copy the
+//      lattice's heading-bin wiggle.
 //   4. A result says why it failed: the sweep is unusable (no points, NaN, none in the
 //      map), the vehicle's start is in collision, no goal cell is reachable, the budget is
 //      spent, or the only paths cost too much. Any failure means "blocked".
@@ -58,6 +60,7 @@ struct NavigatorParams {
   double start_tolerance_m = 0.2;     // step 3: a start "in collision" may shift this far across
   double centre_reach_m = 3.0;       // step 3: free farther than this on a side: a junction, no centring
   bool centre_goal = true;           // step 3: goal to the middle of the free span across the corridor
+  std::int64_t smooth_half_window = 2;  // step 3: moving average of +-2 path points (nav/path_smoothing.h)
   double length_margin_m = 1.0;      // planned footprint = vehicle + this at each end: a stand-off
                                      // from what blocks the way (no lateral margin: a 1.5 m
                                      // passage leaves a 1.2 m vehicle 0.15 m a side)
@@ -74,6 +77,7 @@ struct NavigatorParams {
     v.Field("start_tolerance_m", start_tolerance_m, "m", "a start in collision may be shifted this far across the heading (map and pose disagree)");
     v.Field("centre_reach_m", centre_reach_m, "m", "centring looks this far each side; farther free space is a junction (no centring)");
     v.Field("centre_goal", centre_goal, "", "move the goal across the corridor to the middle of the traversable span");
+    v.Field("smooth_half_window", smooth_half_window, "", "the path is smoothed over +-this many points before it is followed (0: off)");
     v.Field("length_margin_m", length_margin_m, "m", "the planned footprint is this much longer at each end: stand-off from obstacles");
     v.Field("first_sweep_blind_m", first_sweep_blind_m, "m", "first sweep only: unseen floor this far ahead of the bumper is taken as clear");
     v.Group("terrain", terrain, "2.5-D terrain map of a sweep (origin is set per plan)");
