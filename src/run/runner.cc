@@ -107,7 +107,8 @@ class ClosedLoop {
   RunOptions options_;
   SensorTable sensors_;
   sim::Rng rng_;
-  sim::Rng vehicle_rng_, horizontal_rng_, vertical_rng_, upward_rng_, tilt_rng_, odometry_rng_, gas_rng_, fault_rng_;
+  sim::Rng vehicle_rng_, horizontal_rng_, vertical_rng_, upward_rng_, tilt_rng_, odometry_rng_, gas_rng_, fault_rng_,
+      rear_rng_;
   sim::VehicleModel vehicle_;
   sim::OdometryModel odometry_;
   sim::FaultInjector faults_;
@@ -117,7 +118,7 @@ class ClosedLoop {
   std::unique_ptr<FrameLogWriter> log_;
   TextSink trace_sink_, truth_sink_;
 
-  Stream horizontal_, vertical_, upward_, odometry_stream_, gas_, tick_, truth_, progress_;
+  Stream horizontal_, rear_, vertical_, upward_, odometry_stream_, gas_, tick_, truth_, progress_;
   Stream tilt_;           // enabled while a sweep runs
   std::int64_t tilt_line_ = 0;
   std::vector<sim::OperatorEvent> operator_events_;  // in time order
@@ -151,6 +152,7 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, const sim::World& world, const 
       odometry_rng_(rng_.Split()),
       gas_rng_(rng_.Split()),
       fault_rng_(rng_.Split()),
+      rear_rng_(rng_.Split()),  // last: the rear laser came later; the other streams kept their noise
       vehicle_(scenario.vehicle, world.start()),
       odometry_(scenario.odometry, kOdometryId),
       faults_(scenario.faults),
@@ -158,6 +160,7 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, const sim::World& world, const 
       driver_(scenario.driver),
       odometry_prev_(world.start()) {
   horizontal_ = {s_.horizontal.enabled, s_.horizontal.laser.period_us, 0};
+  rear_ = {s_.rear.enabled, s_.rear.laser.period_us, 0};
   vertical_ = {s_.vertical.enabled, s_.vertical.laser.period_us, 0};
   upward_ = {s_.upward.enabled, s_.upward.laser.period_us, 0};
   odometry_stream_ = {s_.odometry.enabled, s_.odometry.period_us, 0};
@@ -195,7 +198,7 @@ Status ClosedLoop::Open() {
 
 TimeUs ClosedLoop::NextDue() const {
   TimeUs t = INT64_MAX;
-  for (const Stream* st : {&horizontal_, &vertical_, &upward_, &odometry_stream_, &gas_, &tick_, &truth_, &tilt_}) {
+  for (const Stream* st : {&horizontal_, &rear_, &vertical_, &upward_, &odometry_stream_, &gas_, &tick_, &truth_, &tilt_}) {
     if (st->enabled) t = std::min(t, st->next_us);
   }
   if (next_operator_ < operator_events_.size()) t = std::min(t, operator_events_[next_operator_].time_us);
@@ -250,6 +253,7 @@ void ClosedLoop::Sense(TimeUs t) {
     if (f) Hold(std::move(*f));
   };
   laser(horizontal_, s_.horizontal, kHorizontalId, horizontal_rng_);
+  laser(rear_, s_.rear, kRearHorizontalId, rear_rng_);
   laser(vertical_, s_.vertical, kVerticalId, vertical_rng_);
   laser(upward_, s_.upward, kUpwardId, upward_rng_);
   if (due(tilt_)) {

@@ -21,6 +21,7 @@ SensorTable ScenarioSensors(const Scenario& s) {
     table.sensors.push_back(SensorInfo{id, kind, name, mount});
   };
   if (s.horizontal.enabled) add(kHorizontalId, SensorKind::kLaserHorizontal, "front_horizontal", s.horizontal.mount);
+  if (s.rear.enabled) add(kRearHorizontalId, SensorKind::kLaserHorizontal, "rear_horizontal", s.rear.mount);
   if (s.vertical.enabled) add(kVerticalId, SensorKind::kLaserVertical, "front_vertical", s.vertical.mount);
   if (s.upward.enabled) add(kUpwardId, SensorKind::kLaserUpward, "upward", s.upward.mount);
   if (s.tilt.enabled) add(kTiltId, SensorKind::kLaserTilt, "tilting", s.tilt.mount);

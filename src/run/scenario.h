@@ -33,7 +33,18 @@ enum SensorRole : std::uint16_t {
   kTiltId = 3,
   kOdometryId = 4,
   kGasId = 5,
+  kRearHorizontalId = 6,
 };
+
+// The rear horizontal laser: at the rear bumper, facing backwards, scan plane level. The
+// vehicle is symmetric and retracts without turning, so the reflex needs eyes at both ends
+// (Groundhog carried its lasers at both ends for the same reason).
+inline MountPose RearHorizontalMount() {
+  MountPose m = sim::DefaultMount(SensorKind::kLaserHorizontal);
+  m.x_m = -m.x_m;
+  m.yaw_rad = 3.14159265358979323846;
+  return m;
+}
 
 struct LaserSpec {
   bool enabled = false;
@@ -141,6 +152,7 @@ struct Scenario {
 
   WorldSpec world;
   LaserSpec horizontal{true, {}, sim::DefaultMount(SensorKind::kLaserHorizontal)};
+  LaserSpec rear{true, {}, RearHorizontalMount()};
   LaserSpec vertical{false, {}, sim::DefaultMount(SensorKind::kLaserVertical)};
   LaserSpec upward{false, {}, sim::DefaultMount(SensorKind::kLaserUpward)};
   TiltSpec tilt{true, {}, sim::DefaultMount(SensorKind::kLaserTilt)};

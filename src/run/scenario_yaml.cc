@@ -207,9 +207,10 @@ void ReadGasField(YamlReader& r, const YAML::Node& n, const std::string& p, sim:
 }
 
 void ReadSensors(YamlReader& r, const YAML::Node& n, Scenario* s) {
-  if (!r.CheckKeys(n, "sensors", {"horizontal", "vertical", "upward", "tilt", "odometry", "gas"})) return;
+  if (!r.CheckKeys(n, "sensors", {"horizontal", "rear", "vertical", "upward", "tilt", "odometry", "gas"})) return;
   if (!n || n.IsNull()) return;
   ReadSensor(r, n, "horizontal", &s->horizontal, &s->horizontal.laser, {"enabled", "mount"});
+  ReadSensor(r, n, "rear", &s->rear, &s->rear.laser, {"enabled", "mount"});
   ReadSensor(r, n, "vertical", &s->vertical, &s->vertical.laser, {"enabled", "mount"});
   ReadSensor(r, n, "upward", &s->upward, &s->upward.laser, {"enabled", "mount"});
   ReadSensor(r, n, "tilt", &s->tilt, &s->tilt.tilt, {"enabled", "mount"});

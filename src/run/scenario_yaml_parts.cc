@@ -10,9 +10,9 @@ namespace {
 
 using Keys = std::vector<std::string>;
 
-const Keys kSensorNames = {"horizontal", "vertical", "upward", "tilt", "odometry", "gas", "all"};
+const Keys kSensorNames = {"horizontal", "vertical", "upward", "tilt", "odometry", "gas", "rear", "all"};
 const std::uint16_t kSensorIds[] = {kHorizontalId, kVerticalId, kUpwardId, kTiltId, kOdometryId, kGasId,
-                                    sim::kAllSensors};
+                                    kRearHorizontalId, sim::kAllSensors};
 const Keys kStateNames = {"idle", "explore", "scan", "blocked", "retract", "exited", "aborted"};
 
 
@@ -26,7 +26,7 @@ void ReadWindow(YamlReader& r, const YAML::Node& n, const std::string& p, sim::T
 }
 
 void ReadSensorName(YamlReader& r, const YAML::Node& n, const std::string& p, std::uint16_t* id) {
-  int index = 6;  // all
+  int index = 7;  // all
   r.Choice(n, p, "sensor", kSensorNames, &index);
   *id = kSensorIds[index];
 }
