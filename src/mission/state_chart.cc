@@ -21,6 +21,7 @@ const char* TransitionIdName(TransitionId id) {
     case TransitionId::kT15Exit: return "T15";
     case TransitionId::kT16NoPathAhead: return "T16";
     case TransitionId::kT17DriveOut: return "T17";
+    case TransitionId::kT18RetractBlocked: return "T18";
   }
   return "T?";
 }

@@ -29,9 +29,10 @@ enum class TransitionId : std::uint8_t {
   kT15Exit = 15,            // retract -> exited: back within exit_radius_m of the start
   kT16NoPathAhead = 16,     // explore -> blocked: the plan after a sweep failed (core's navigator)
   kT17DriveOut = 17,        // blocked -> retract: blocked by the terrain ahead, laser working
+  kT18RetractBlocked = 18,  // retract -> blocked: the reflex has held the retract (a fall behind)
 };
 
-constexpr int kTransitionCount = 17;
+constexpr int kTransitionCount = 18;
 
 // "T1" ... "T17", as used in the doc and the test names.
 const char* TransitionIdName(TransitionId id);

@@ -39,7 +39,7 @@ void ChangeTo(Step& st, S to, TransitionId id, std::string reason) {
     st.s.resume_state = from;
     st.s.laser_frames_in_row = 0;
   }
-  if (from == S::kBlocked) st.s.blocked_by_terrain = false;
+  if (from == S::kBlocked) st.s.blocked_by_terrain = st.s.blocked_behind = false;
   if (to == S::kScan) {
     st.s.scan_start_us = st.obs.time_us;
     st.s.tilt_frames = 0;
@@ -231,7 +231,7 @@ void CheckLaser(Step& st) {
     if (SilentFor(st, st.s.laser_us) > st.p.laser_timeout_us) {
       ChangeTo(st, S::kBlocked, TransitionId::kT9LaserTimeout, LaserSilence(st));
     }
-  } else if (state == S::kBlocked && !st.s.blocked_by_terrain && st.obs.horizontal_laser_frame &&
+  } else if (state == S::kBlocked && !st.s.blocked_by_terrain && !st.s.blocked_behind && st.obs.horizontal_laser_frame &&
              st.s.laser_frames_in_row >= st.p.laser_resume_frames) {
     ChangeTo(st, st.s.resume_state, TransitionId::kT10LaserBack,
              "horizontal laser back: " + std::to_string(st.s.laser_frames_in_row) +
@@ -296,6 +296,14 @@ void CheckExit(Step& st) {
   }
 }
 
+// T18: the way back is blocked (the core's reflex has held the retract). Nothing the vehicle
+// can do on its own undoes that: it waits, brakes on, for the operator (T11) or the end.
+void CheckRetractBlocked(Step& st) {
+  if (st.s.state != S::kRetract || st.obs.retract_blocked.empty()) return;
+  ChangeTo(st, S::kBlocked, TransitionId::kT18RetractBlocked, "retract blocked: " + st.obs.retract_blocked);
+  st.s.blocked_behind = true;
+}
+
 // T17: out of a terrain block once the horizontal laser speaks (the reflex needs it).
 void CheckDriveOut(Step& st) {
   if (st.s.state != S::kBlocked || !st.s.blocked_by_terrain) return;
@@ -334,6 +342,7 @@ SupervisorOutput StepSupervisor(SupervisorState& state, const Observation& obs,
   CheckLaser(st);                 // 6. T9, T10
   CheckScan(st);                  // 7. T12, T13, T14
   CheckExit(st);                  // 8. T15
+  CheckRetractBlocked(st);        //    T18
   CheckDriveOut(st);              // 9. T17
   out.tilt_scan_request = state.state == S::kScan;
   ADIT_CHECK(out.changes.size() == out.transition_ids.size());

@@ -57,6 +57,9 @@ struct Observation {
   // Set by the core in retract once the route follower has passed the route's first
   // breadcrumb: T15 fires even if the pose (odometry, drifted) says the start is farther.
   bool route_start_reached = false;
+  // Set by the core in retract when the safety reflex has stopped the vehicle without a break
+  // for its limit (something behind: a rockfall): why. Non-empty makes T18 block the retract.
+  std::string retract_blocked;
   double odometer_m = 0.0;        // path length driven, summed from odometry; never decreases
   std::optional<Pose2> pose;      // latest T_x_base, x one fixed frame (odom or map); nullopt
                                   // until the core has one. Only distances from it are used.
@@ -67,6 +70,7 @@ struct SupervisorState {
   MissionState state = MissionState::kIdle;
   MissionState resume_state = MissionState::kExplore;  // where blocked returns to (T10, T11)
   bool blocked_by_terrain = false;   // blocked by T16: only T17 (drive out), T11 or T2/T3 leave it
+  bool blocked_behind = false;       // blocked by T18: only T11 (operator resume) or T2/T3 leave it
 
   TimeUs start_us = 0;               // time of T1
   double start_odometer_m = 0.0;     // odometer at T1: the distance budget counts from here

@@ -2,7 +2,7 @@
 // hand-written matrix of docs/state-chart.md, and an exhaustive search showing that every
 // sequence of up to five operator/sensor events makes only changes the chart lists, with
 // the transition id that belongs to that (from, to) pair -- and that the search reaches
-// every one of T1..T17, so the check is not vacuous.
+// every one of T1..T18, so the check is not vacuous.
 #include <catch2/catch.hpp>
 
 #include <array>
@@ -33,7 +33,7 @@ TEST_CASE("IsAllowedTransition matches the chart's matrix") {
       {0, 0, 1, 1, 1, 0, 1},  // explore: T12, T9/T16, T4-T8, T2/T3
       {0, 1, 0, 1, 1, 0, 1},  // scan:    T13/T14, T9, T4-T8, T2/T3
       {0, 1, 1, 0, 1, 0, 1},  // blocked: T10/T11 (to the resume state), T17, T2/T3
-      {0, 0, 0, 1, 0, 1, 1},  // retract: T9, T15, T2/T3
+      {0, 0, 0, 1, 0, 1, 1},  // retract: T9/T18, T15, T2/T3
       {0, 0, 0, 0, 0, 0, 0},  // exited:  terminal
       {0, 0, 0, 0, 0, 0, 0},  // aborted: terminal
   };
@@ -53,7 +53,7 @@ TEST_CASE("Only explore and retract allow motion; exited and aborted are termina
   }
 }
 
-TEST_CASE("Transition ids are spelled T1..T17") {
+TEST_CASE("Transition ids are spelled T1..T18") {
   for (int i = 1; i <= kTransitionCount; ++i) {
     CHECK(TransitionIdName(static_cast<T>(i)) == "T" + std::to_string(i));
   }
@@ -82,6 +82,7 @@ bool PairBelongsTo(T id, S from, S to) {
     case T::kT15Exit: return from == S::kRetract && to == S::kExited;
     case T::kT16NoPathAhead: return from == S::kExplore && to == S::kBlocked;
     case T::kT17DriveOut: return from == S::kBlocked && to == S::kRetract;
+    case T::kT18RetractBlocked: return from == S::kRetract && to == S::kBlocked;
   }
   return false;
 }
@@ -113,6 +114,7 @@ std::vector<Action> Alphabet() {
       [](Harness& h) { h.Alive(10'000'000); },  // time passes, sensors healthy
       [](Harness& h) { h.PlanFails("no goal reachable"); },  // T16 (in explore)
       [](Harness& h) { h.WantPath("path end reached"); },    // T12 without the distance
+      [](Harness& h) { h.RetractBlocked("reflex held 10 s"); },  // T18 (in retract)
   };
 }
 

@@ -79,6 +79,14 @@ class Harness {
       o.path_wanted = why;
     });
   }
+  // An alive step in which the core reports the retract held by the reflex (T18).
+  SupervisorOutput RetractBlocked(const std::string& why, TimeUs dt_us = 1000) {
+    return Step(dt_us, [why](Observation& o) {
+      o.horizontal_laser_frame = true;
+      o.gas = GasReading{0, 0.1, 20.9, 0};
+      o.retract_blocked = why;
+    });
+  }
   // Laser and a clean gas reading together: time passes, no watchdog fires.
   SupervisorOutput Alive(TimeUs dt_us) {
     return Step(dt_us, [](Observation& o) {

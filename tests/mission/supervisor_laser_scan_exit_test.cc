@@ -281,6 +281,35 @@ TEST_CASE("T16 no path ahead, then T17 drive out: explore -> blocked -> retract"
   CHECK_FALSE(h.state().blocked_by_terrain);
 }
 
+TEST_CASE("T18 retract blocked: the vehicle waits, brakes on, for the operator; T10 and T17 do not leave it") {
+  Harness h;
+  h.Start();
+  h.Drive(4.0);
+  h.PlanFails("no path");
+  REQUIRE(h.Alive(100'000).transition_ids.at(0) == T::kT17DriveOut);
+  // Outside retract the core's report means nothing.
+  Harness exploring;
+  exploring.Start();
+  CHECK(exploring.RetractBlocked("reflex").changes.empty());
+  const SupervisorOutput out = h.RetractBlocked("the reflex has held the retract for 10.00 s: return 0.30 m from the body");
+  REQUIRE(out.changes.size() == 1);
+  CHECK(out.transition_ids[0] == T::kT18RetractBlocked);
+  CHECK(out.changes[0].from == S::kRetract);
+  CHECK(out.changes[0].to == S::kBlocked);
+  CHECK(out.changes[0].reason == "retract blocked: the reflex has held the retract for 10.00 s: return 0.30 m from the body");
+  CHECK(h.state().blocked_behind);
+  CHECK(h.state().resume_state == S::kRetract);
+  // Laser frames in a row (T10) and a working laser (T17) leave it blocked.
+  for (int i = 0; i < 5; ++i) CHECK(h.Alive(100'000).changes.empty());
+  CHECK(h.mission_state() == S::kBlocked);
+  // The operator may try again (T11): back to retract.
+  const SupervisorOutput resumed = h.Operator(OperatorAction::kResume);
+  REQUIRE(resumed.changes.size() == 1);
+  CHECK(resumed.transition_ids[0] == T::kT11OperatorResume);
+  CHECK(resumed.changes[0].to == S::kRetract);
+  CHECK_FALSE(h.state().blocked_behind);
+}
+
 TEST_CASE("T17 guard: a terrain block with a silent laser waits; BlockOnTerrain outside explore does nothing") {
   Harness h;
   h.Start();
