@@ -54,6 +54,7 @@ bool WallCentringParams::IsValid(std::string* why) const {
   if (!(points_min >= 3)) return fail("points_min must be >= 3");
   if (!(residual_m_max > 0.0 && slope_max > 0.0)) return fail("residual_m_max and slope_max must be > 0");
   if (!(kp_per_m2 > 0.0 && kd_per_m > 0.0)) return fail("kp_per_m2 and kd_per_m must be > 0");
+  if (!(narrow_width_m_max >= 0.0 && narrow_width_m_max <= 20.0)) return fail("narrow_width_m_max must be in [0, 20]");
   return true;
 }
 
@@ -89,6 +90,11 @@ std::optional<WallCentring> MeasureWallCentring(const LaserScan& scan, const Mou
 double ReverseCentringCurvature(const WallCentring& centring, const WallCentringParams& params,
                                 double target_offset_m) {
   return -params.kp_per_m2 * (centring.offset_m - target_offset_m) - params.kd_per_m * centring.corridor_yaw_rad;
+}
+
+double ForwardCentringCurvature(const WallCentring& centring, const WallCentringParams& params) {
+  // The vehicle's heading from the centre line is -corridor_yaw (path_follower's law forwards).
+  return -params.kp_per_m2 * centring.offset_m + params.kd_per_m * centring.corridor_yaw_rad;
 }
 
 }  // namespace adit

@@ -19,6 +19,11 @@
 //      none was): curvature = -kp * (offset - target) - kd * corridor_yaw (path_follower's
 //      law, backwards). Left of the line gives a negative curvature, which backwards turns
 //      the rear to the right.
+//   5. Forwards, in explore, only between two walls closer than narrow_width_m_max: the same
+//      law driving forwards onto the centre line. The plan's map is 0.1 m cells in the
+//      odometry frame of the last sweep; in a 1.5 m passage a 1.2 m vehicle has 0.15 m a
+//      side, and a few hundredths of a radian of odometry heading drift since the sweep put
+//      it on a wall (narrow_passage seeds 2-5). The walls seen now are exact.
 #pragma once
 
 #include <cstdint>
@@ -41,6 +46,7 @@ struct WallCentringParams {
   double slope_max = 0.5;       // step 2: within 27 deg of the vehicle's axis
   double kp_per_m2 = 1.0;       // step 4 (critically damped, as nav/path_follower.h)
   double kd_per_m = 2.0;
+  double narrow_width_m_max = 1.8;  // step 5: the vehicle (1.2 m) + 0.3 m a side
 
   template <class V>
   void VisitFields(V& v) {
@@ -54,6 +60,7 @@ struct WallCentringParams {
     v.Field("slope_max", slope_max, "", "largest |slope| of a wall line in the base frame");
     v.Field("kp_per_m2", kp_per_m2, "1/m^2", "curvature per metre off the centre line");
     v.Field("kd_per_m", kd_per_m, "1/m", "curvature per radian of the corridor's direction");
+    v.Field("narrow_width_m_max", narrow_width_m_max, "m", "explore: between two walls narrower than this, steer by them");
   }
   bool IsValid(std::string* why) const;
 };
@@ -74,5 +81,8 @@ std::optional<WallCentring> MeasureWallCentring(const LaserScan& scan, const Mou
 // centre line.
 double ReverseCentringCurvature(const WallCentring& centring, const WallCentringParams& params,
                                 double target_offset_m = 0.0);
+
+// Step 5: the curvature that drives the vehicle forwards onto the centre line.
+double ForwardCentringCurvature(const WallCentring& centring, const WallCentringParams& params);
 
 }  // namespace adit

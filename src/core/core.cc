@@ -17,11 +17,17 @@ namespace adit {
 Core::Core(const CoreParams& params, const SensorTable& sensors) : params_(params), sensors_(sensors) {
   std::string why;
   ADIT_CHECK(params_.IsValid(&why));
+  // The first horizontal laser facing forwards drives SLAM, the watchdog and the explore
+  // behaviours; the first facing backwards (|yaw| > 90 deg) only widens the reflex's view.
   for (const SensorInfo& sensor : sensors_.sensors) {
-    if (sensor.kind == SensorKind::kLaserHorizontal) {
+    if (sensor.kind != SensorKind::kLaserHorizontal) continue;
+    const bool faces_back = std::abs(std::remainder(sensor.T_base_sensor.yaw_rad, 2.0 * M_PI)) > 0.5 * M_PI;
+    if (!faces_back && !horizontal_laser_id_) {
       horizontal_laser_id_ = sensor.id;
       T_base_horizontal_ = sensor.T_base_sensor;
-      break;
+    } else if (faces_back && !rear_laser_id_) {
+      rear_laser_id_ = sensor.id;
+      T_base_rear_ = sensor.T_base_sensor;
     }
   }
   for (const SensorInfo& sensor : sensors_.sensors) {
@@ -63,6 +69,7 @@ StepOutput Core::Step(const Frame& frame) {
   obs.odometer_m = odometry_.odometer_m();
   obs.pose = CurrentPose();
   obs.route_start_reached = route_start_reached_;
+  obs.retract_blocked = RetractBlocked();
   if (nav_available_ && obs.pose && supervisor_.state == MissionState::kExplore && !path_active_) {
     obs.path_wanted = path_wanted_;
   }
@@ -95,6 +102,8 @@ void Core::Route(const Frame& frame, Observation* obs, StepOutput* out) {
       last_horizontal_scan_ = *scan;
       obs->horizontal_laser_frame = true;
       if (slam_) Localise(*scan, out);
+    } else if (rear_laser_id_ && scan->sensor_id == *rear_laser_id_) {
+      last_rear_scan_ = *scan;
     }
   } else if (const auto* tilt = std::get_if<TiltScan>(&frame.data)) {
     obs->tilt_frame = true;
@@ -171,6 +180,13 @@ void Core::PlanAfterSweep(const Observation& obs, SupervisorOutput* decision, St
   }
   request.T_odom_base = *pose;
   request.corridor_yaw_rad = corridor_yaw_rad;
+  // The grid along the drift (nav/navigator.h step 5): the side walls' direction seen now
+  // when both are seen, else the corridor line of the recent positions.
+  request.grid_yaw_rad = corridor_yaw_rad;
+  if (params_.wall_centring.enabled && last_horizontal_scan_) {
+    const auto walls = MeasureWallCentring(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring);
+    if (walls && !walls->one_sided) request.grid_yaw_rad = pose->yaw_rad + walls->corridor_yaw_rad;
+  }
   nav::NavPlan plan;
   if (reflex_stops_here_ >= kReflexStopsMax) {
     plan.why = "reflex stops: " + std::to_string(reflex_stops_here_) + " on the planned path within " +
@@ -212,16 +228,27 @@ double Core::WallOffsetForBreadcrumb(const Pose2& pose) const {
   return centring ? centring->offset_m : none;
 }
 
+// Between two walls closer than narrow_width_m_max the walls seen now steer, not the plan
+// (control/wall_centring.h step 5): the plan is a cell coarse and in the odometry frame of
+// the last sweep. The follower's speed stays (it already slows for the turn it asked for).
+void Core::SteerByNarrowWalls(Command* command) const {
+  if (!params_.wall_centring.enabled || !last_horizontal_scan_ || command->stop || !(command->speed_mps > 0.0)) return;
+  const auto centring = MeasureWallCentring(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring);
+  if (!centring || centring->one_sided || centring->width_m > params_.wall_centring.narrow_width_m_max) return;
+  command->curvature_inv_m = ForwardCentringCurvature(*centring, params_.wall_centring);
+}
+
 Command Core::Explore() {
   const std::optional<Pose2> pose = CurrentPose();
   if (pose) route_.Observe(*pose, params_.route, WallOffsetForBreadcrumb(*pose));
   if (nav_available_ && pose) {
     if (!path_active_) return Command{};  // stand still: the supervisor asks for a sweep (T12)
-    const nav::PathFollowResult follow = nav::FollowPath(&path_, *pose, params_.vehicle, params_.nav.follower);
+    nav::PathFollowResult follow = nav::FollowPath(&path_, *pose, params_.vehicle, params_.nav.follower);
     if (follow.done || follow.lost) {
       path_active_ = false;
       path_wanted_ = follow.reason;
     }
+    SteerByNarrowWalls(&follow.command);
     return follow.command;
   }
   if (!last_horizontal_scan_) return Command{};
@@ -241,6 +268,28 @@ double RetraceOffset(const WallCentring& now, double recorded_offset_m, const Ve
 }
 }  // namespace
 
+// The walls the retract steers by: those behind the vehicle, where it is going, when it has
+// a rear laser and they form lines; else those beside its front. The rear scan is measured in the travel frame
+// (the base frame turned by pi, so "forwards" is the way the vehicle reverses) and the result
+// turned back: across the drift left and right swap, so the offset changes sign; the walls'
+// direction, a line's, is the same.
+std::optional<WallCentring> Core::RetractWallCentring() const {
+  if (!last_rear_scan_) {
+    return MeasureWallCentring(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring, corridor_width_m_);
+  }
+  MountPose T_travel_rear = T_base_rear_;
+  T_travel_rear.x_m = -T_base_rear_.x_m;
+  T_travel_rear.y_m = -T_base_rear_.y_m;
+  T_travel_rear.yaw_rad = T_base_rear_.yaw_rad - M_PI;
+  std::optional<WallCentring> centring =
+      MeasureWallCentring(*last_rear_scan_, T_travel_rear, params_.wall_centring, corridor_width_m_);
+  if (!centring) {  // nothing line-like behind (a mouth, a face): the walls beside the front
+    return MeasureWallCentring(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring, corridor_width_m_);
+  }
+  centring->offset_m = -centring->offset_m;
+  return centring;
+}
+
 Command Core::Behave(MissionState state) {
   if (state == MissionState::kExplore) return Explore();
   const std::optional<Pose2> pose = CurrentPose();
@@ -251,8 +300,7 @@ Command Core::Behave(MissionState state) {
     // Breadcrumbs say how far and which way; the side walls, when both are seen, say where
     // the middle is (odometry drift moves the breadcrumbs, not the walls).
     if (params_.wall_centring.enabled && !follow.command.stop && last_horizontal_scan_) {
-      if (const auto centring = MeasureWallCentring(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring,
-                                                    corridor_width_m_)) {
+      if (const auto centring = RetractWallCentring()) {
         if (!centring->one_sided) corridor_width_m_ = centring->width_m;
         const double target_m = RetraceOffset(*centring, follow.target_wall_offset_m, params_.vehicle);
         const double curvature_inv_m = ReverseCentringCurvature(*centring, params_.wall_centring, target_m);
@@ -264,6 +312,21 @@ Command Core::Behave(MissionState state) {
     return follow.command;
   }
   return Command{};  // idle, scan, blocked, exited, aborted: stand still
+}
+
+// T18's report: the reflex has stopped the retract without a break for kRetractHeldUs. The
+// retract has no plan to drop and no sweep to take: what stops it behind (a fall of rock
+// across the way back) stays, so waiting longer only burns the time budget. 10 s is many
+// times the reflex's own flicker (one scan period) and the ramp's reaction.
+namespace {
+constexpr TimeUs kRetractHeldUs = 10 * kUsPerSecond;
+}  // namespace
+
+std::string Core::RetractBlocked() const {
+  if (supervisor_.state != MissionState::kRetract || !reflex_active_) return {};
+  const TimeUs held_us = now_us_ - reflex_since_us_;
+  if (held_us < kRetractHeldUs) return {};
+  return "the reflex has held the retract for " + Seconds2(held_us) + " s: " + reflex_reason_;
 }
 
 void Core::CountReflexStop() {
@@ -281,9 +344,17 @@ void Core::CountReflexStop() {
 Command Core::Limit(const Command& desired, StepOutput* out) {
   Command command = ClampToVehicle(desired, params_.vehicle);
   if (last_horizontal_scan_ && !command.stop && command.speed_mps != 0.0) {
-    const ReflexResult reflex = ApplySafetyReflex(
-        command, ScanPointsInBase(*last_horizontal_scan_, T_base_horizontal_), params_.vehicle, params_.reflex);
-    if (reflex.fired && !reflex_active_) out->events.push_back(Event{"reflex_stop", reflex.reason});
+    std::vector<Point2> points_base = ScanPointsInBase(*last_horizontal_scan_, T_base_horizontal_);
+    if (last_rear_scan_) {
+      const std::vector<Point2> rear = ScanPointsInBase(*last_rear_scan_, T_base_rear_);
+      points_base.insert(points_base.end(), rear.begin(), rear.end());
+    }
+    const ReflexResult reflex = ApplySafetyReflex(command, points_base, params_.vehicle, params_.reflex);
+    if (reflex.fired && !reflex_active_) {
+      out->events.push_back(Event{"reflex_stop", reflex.reason});
+      reflex_since_us_ = now_us_;
+    }
+    reflex_reason_ = reflex.fired ? reflex.reason : std::string();
     // The path led too close to something: drop it; the next sweep sees it and replans.
     if (reflex.fired && path_active_) {
       path_active_ = false;
@@ -292,8 +363,8 @@ Command Core::Limit(const Command& desired, StepOutput* out) {
     }
     reflex_active_ = reflex.fired;
     command = reflex.command;
-  } else {
-    reflex_active_ = false;
+  } else if (!(supervisor_.state == MissionState::kRetract && command.stop)) {
+    reflex_active_ = false;  // (a retract's own stop -- route's end -- keeps the run of stops)
   }
   return ramp_.Apply(command, now_us_, params_.limits);
 }

@@ -33,6 +33,7 @@
 #include "base/step_output.h"
 #include "control/command_limits.h"
 #include "control/route_follower.h"
+#include "control/wall_centring.h"
 #include "core/core_params.h"
 #include "core/odometry_tracker.h"
 #include "mission/supervisor.h"
@@ -62,13 +63,18 @@ class Core {
   Command Behave(MissionState state);
   Command Explore();
   double WallOffsetForBreadcrumb(const Pose2& pose) const;
+  void SteerByNarrowWalls(Command* command) const;
+  std::optional<WallCentring> RetractWallCentring() const;
   void CountReflexStop();
+  std::string RetractBlocked() const;
   Command Limit(const Command& desired, StepOutput* out);
 
   CoreParams params_;
   SensorTable sensors_;
   std::optional<std::uint16_t> horizontal_laser_id_;  // the first horizontal laser in the table
   MountPose T_base_horizontal_;
+  std::optional<std::uint16_t> rear_laser_id_;  // the first horizontal laser facing backwards
+  MountPose T_base_rear_;
 
   SupervisorState supervisor_;
   OdometryTracker odometry_;
@@ -94,9 +100,12 @@ class Core {
   std::string path_wanted_ = "no plan yet";     // why not, when !path_active_
   std::unique_ptr<plan::AStarWorkspace> astar_workspace_;
   std::optional<LaserScan> last_horizontal_scan_;
+  std::optional<LaserScan> last_rear_scan_;    // the rear laser's: the reflex's view behind
   bool route_start_reached_ = false;           // retract: the route follower passed the start
   std::optional<double> corridor_width_m_;  // the retract's last two-sided wall measurement
   bool reflex_active_ = false;  // to report reflex stops once, not on every step
+  TimeUs reflex_since_us_ = 0;  // when the current run of reflex stops began
+  std::string reflex_reason_;   // the latest reflex stop's reason while it holds
   TimeUs now_us_ = 0;
   std::int64_t frames_ = 0;
 };

@@ -77,6 +77,28 @@ TEST_CASE("wall centring: reversing with the law brings the vehicle onto the cen
   CHECK(std::abs(yaw) < 0.05);
 }
 
+TEST_CASE("wall centring: driving forwards with the law brings the vehicle onto the centre line") {
+  // The narrow-passage steering of explore: walls at y = +-0.75, the vehicle 0.1 m left of
+  // the centre and 0.05 rad toward the left wall; 0.3 m/s forwards, 50 ms steps.
+  double x = 0.0, y = 0.1, yaw = 0.05;
+  const WallCentringParams params;
+  for (int i = 0; i < 400; ++i) {
+    WallCentring c;
+    c.offset_m = y;
+    c.corridor_yaw_rad = -yaw;
+    const double curvature = ForwardCentringCurvature(c, params);
+    if (i == 0) CHECK(curvature < 0.0);  // left of the line and heading left: turn right
+    const double ds = 0.3 * 0.05;
+    yaw += ds * curvature;
+    x += ds * std::cos(yaw);
+    y += ds * std::sin(yaw);
+    CHECK(std::abs(y) < 0.15);  // never reaches the 0.15 m a side of a 1.2 m vehicle
+  }
+  CHECK(x > 5.0);
+  CHECK(std::abs(y) < 0.01);
+  CHECK(std::abs(yaw) < 0.01);
+}
+
 namespace adit {
 namespace {
 

@@ -19,11 +19,13 @@ namespace {
 constexpr std::uint16_t kLaser = 0;
 constexpr std::uint16_t kOdom = 1;
 constexpr std::uint16_t kGas = 2;
+constexpr std::uint16_t kRearLaser = 3;
 constexpr double kPi = 3.14159265358979323846;
 
-SensorTable Sensors() {
+SensorTable Sensors(bool rear = false) {
   SensorTable table;
   table.sensors.push_back({kLaser, SensorKind::kLaserHorizontal, "front_horizontal", {1.0, 0, 0.3, 0, 0, 0}});
+  if (rear) table.sensors.push_back({kRearLaser, SensorKind::kLaserHorizontal, "rear_horizontal", {-1.0, 0, 0.3, 0, 0, kPi}});
   table.sensors.push_back({kOdom, SensorKind::kOdometry, "odometry", {}});
   table.sensors.push_back({kGas, SensorKind::kGas, "gas", {}});
   return table;
@@ -52,7 +54,7 @@ LaserScan WithPost(LaserScan scan, double x_m, double y_m) {
 }
 
 struct Run {
-  explicit Run(const CoreParams& params = CoreParams{}) : core(params, Sensors()) {}
+  explicit Run(const CoreParams& params = CoreParams{}, bool rear = false) : core(params, Sensors(rear)) {}
   Core core;
   TimeUs t_us = 0;
   StepOutput Step(FrameData data, TimeUs dt_us = 100'000) {
@@ -121,6 +123,57 @@ TEST_CASE("methane at the retract level makes it drive back out, backwards") {
   CHECK(out.state == MissionState::kRetract);
   CHECK(out.command.speed_mps < 0.0);
   CHECK_FALSE(out.command.stop);
+}
+
+TEST_CASE("the rear laser stops a retract short of a fall behind, and T18 blocks it after 10 s") {
+  Run run(CoreParams{}, /*rear=*/true);
+  run.Step(OperatorCommand{OperatorAction::kStart});
+  double x_m = 0.0;
+  LaserScan behind = Corridor(2.0);
+  behind.sensor_id = kRearLaser;
+  for (int i = 0; i < 160; ++i) {
+    run.Cycle(Corridor(2.0), x_m += 0.05);
+    run.Step(behind, 1000);
+  }
+  StepOutput out = run.Cycle(Corridor(2.0), x_m, 1.6);
+  REQUIRE(out.state == MissionState::kRetract);
+  for (int i = 0; i < 10; ++i) {
+    out = run.Cycle(Corridor(2.0), x_m -= 0.02, 1.6);
+    run.Step(behind, 1000);
+  }
+  REQUIRE(out.command.speed_mps < 0.0);  // reversing freely
+  // Rock 0.3 m behind the rear laser, across the drift: the reflex stops the retract.
+  LaserScan rock = Corridor(2.0, 0.3);
+  rock.sensor_id = kRearLaser;
+  bool reflex_event = false;
+  std::string blocked_reason;
+  for (int i = 0; i < 120 && blocked_reason.empty(); ++i) {  // 12 s of 0.1 s cycles
+    std::vector<StepOutput> outs;
+    outs.push_back(run.Step(Odometry{kOdom, x_m, 0.0, 0.0}, 30'000));
+    outs.push_back(run.Step(GasReading{kGas, 1.6, 20.9, 0.0}, 30'000));
+    outs.push_back(run.Step(Corridor(2.0), 40'000));
+    outs.push_back(run.Step(rock, 1000));
+    for (const StepOutput& o : outs) {
+      for (const Event& e : o.events) reflex_event |= e.name == "reflex_stop";
+      for (const StateChange& c : o.changes) {
+        if (c.to == MissionState::kBlocked) blocked_reason = c.reason;
+      }
+      if (i > 0 && blocked_reason.empty()) CHECK(o.command.speed_mps == 0.0);  // once the rock is seen
+    }
+    if (i == 50) CHECK(run.core.state() == MissionState::kRetract);  // 5 s: still waiting
+  }
+  CHECK(reflex_event);
+  CHECK(blocked_reason.rfind("retract blocked: the reflex has held the retract for 10.", 0) == 0);
+  CHECK(blocked_reason.find("reversing") != std::string::npos);
+  CHECK(run.core.state() == MissionState::kBlocked);
+  // Without the rear laser the same retract would drive on: the front laser cannot see it.
+  Run blind;
+  blind.Step(OperatorCommand{OperatorAction::kStart});
+  double bx_m = 0.0;
+  for (int i = 0; i < 160; ++i) blind.Cycle(Corridor(2.0), bx_m += 0.05);
+  blind.Cycle(Corridor(2.0), bx_m, 1.6);
+  for (int i = 0; i < 10; ++i) out = blind.Cycle(Corridor(2.0), bx_m -= 0.02, 1.6);
+  CHECK(out.command.speed_mps < 0.0);
 }
 
 TEST_CASE("abort stops the vehicle for good") {
