@@ -139,8 +139,11 @@ NavPlan PlanWithMargin(const PlanRequest& request, const NavigatorParams& params
 
 }  // namespace
 
-NavPlan PlanAhead(const PlanRequest& request, const NavigatorParams& params, const VehicleParams& real_vehicle,
-                  plan::AStarWorkspace* workspace) {
+namespace {
+
+// Steps 1-4 in the request's own frame (its grid along that frame's axes).
+NavPlan PlanAheadOnAxes(const PlanRequest& request, const NavigatorParams& params, const VehicleParams& real_vehicle,
+                        plan::AStarWorkspace* workspace) {
   NavPlan plan = PlanWithMargin(request, params, real_vehicle, params.length_margin_m, workspace);
   // Step 3's retry: tracking error or a turn left the stand-off touching something while the
   // vehicle itself is clear. Plan with its own footprint (the reduced margin) rather than
@@ -174,6 +177,50 @@ NavPlan PlanAhead(const PlanRequest& request, const NavigatorParams& params, con
       }
     }
   }
+  return plan;
+}
+
+// Step 5: a rotation by -yaw about `pivot` takes odometry coordinates to the grid's.
+struct GridFrame {
+  double yaw_rad = 0.0;
+  Point2 pivot;
+  Point2 ToGrid(double x_m, double y_m) const { return Rotate(x_m - pivot.x_m, y_m - pivot.y_m, -yaw_rad, pivot); }
+  Point2 ToOdom(const Point2& p) const { return Rotate(p.x_m - pivot.x_m, p.y_m - pivot.y_m, yaw_rad, pivot); }
+  static Point2 Rotate(double dx_m, double dy_m, double yaw_rad, const Point2& pivot) {
+    const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
+    return Point2{pivot.x_m + c * dx_m - s * dy_m, pivot.y_m + s * dx_m + c * dy_m};
+  }
+  std::vector<terrain::Point3> ToGrid(const std::vector<terrain::Point3>& points) const {
+    std::vector<terrain::Point3> out;
+    out.reserve(points.size());
+    for (const terrain::Point3& p : points) {
+      const Point2 q = ToGrid(p.x_m, p.y_m);
+      out.push_back(terrain::Point3{q.x_m, q.y_m, p.z_m});
+    }
+    return out;
+  }
+};
+
+}  // namespace
+
+NavPlan PlanAhead(const PlanRequest& request, const NavigatorParams& params, const VehicleParams& real_vehicle,
+                  plan::AStarWorkspace* workspace) {
+  if (!request.grid_yaw_rad || !std::isfinite(*request.grid_yaw_rad) || request.sweep == nullptr) {
+    return PlanAheadOnAxes(request, params, real_vehicle, workspace);
+  }
+  const GridFrame frame{*request.grid_yaw_rad, Point2{request.T_odom_base.x_m, request.T_odom_base.y_m}};
+  const std::vector<terrain::Point3> sweep = frame.ToGrid(*request.sweep);
+  std::vector<terrain::Point3> previous;
+  if (request.previous_sweep != nullptr) previous = frame.ToGrid(*request.previous_sweep);
+  PlanRequest rotated = request;
+  rotated.sweep = &sweep;
+  rotated.previous_sweep = request.previous_sweep != nullptr ? &previous : nullptr;
+  rotated.T_odom_base.yaw_rad = request.T_odom_base.yaw_rad - frame.yaw_rad;  // position: the pivot
+  rotated.corridor_yaw_rad = request.corridor_yaw_rad - frame.yaw_rad;
+  rotated.grid_yaw_rad.reset();
+  NavPlan plan = PlanAheadOnAxes(rotated, params, real_vehicle, workspace);
+  for (Point2& p : plan.path) p = frame.ToOdom(p);
+  plan.goal = frame.ToOdom(plan.goal);
   return plan;
 }
 

@@ -26,12 +26,18 @@
 //      vehicle's heading when there is no estimate). A* grows the goal region on failure.
 //      The path is smoothed (nav/path_smoothing.h) so the follower does not copy the
 //      lattice's heading-bin wiggle.
+//   5. The grid is laid along grid_yaw_rad (rotated about the vehicle), in practice the drift's
+//      direction: heading bin 0 then runs along the walls. With the odometry frame's axes a
+//      drift 0.02 rad off an axis (odometry's heading drift) crosses a cell row every 5 m,
+//      and in a 1.5 m passage, where only the heading bin along the walls fits a 1.2 m
+//      vehicle, no lattice path stayed inside the free band (narrow_passage seeds 2-3).
 //   4. A result says why it failed: the sweep is unusable (no points, NaN, none in the
 //      map), the vehicle's start is in collision, no goal cell is reachable, the budget is
 //      spent, or the only paths cost too much. Any failure means "blocked".
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -94,6 +100,9 @@ struct PlanRequest {
   const std::vector<terrain::Point3>* previous_sweep = nullptr;  // the one before, or null
   Pose2 T_odom_base;
   double corridor_yaw_rad = 0.0;  // step 3's direction
+  // Step 5: the direction the plan's grid is laid along (its x axis), odometry frame;
+  // nullopt: the odometry frame's own axes.
+  std::optional<double> grid_yaw_rad;
 };
 
 struct NavPlan {

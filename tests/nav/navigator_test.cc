@@ -123,3 +123,41 @@ TEST_CASE("navigator: the previous sweep fills only cells this sweep did not mea
   const std::vector<Point3> wall_behind_only = Corridor(-6.0, 1.8);
   CHECK(Plan(sweep, &wall_behind_only).ok);
 }
+
+TEST_CASE("navigator: a narrow passage 0.05 rad off the odometry axes is planned on a grid laid along it") {
+  // A 1.5 m passage (the vehicle is 1.2 m) along yaw 0.05 rad: with the odometry axes the
+  // 0.1 m cells of its walls step across the rows every 2 m and only heading bin 0 fits
+  // between them; laid along the passage, the grid's rows follow the walls.
+  const double yaw = 0.05, c = std::cos(yaw), s = std::sin(yaw);
+  auto passage = [&](double u0, double u1) {
+    std::vector<Point3> points;
+    for (double u = u0; u < u1; u += 0.05) {
+      for (double v = -0.725; v < 0.75; v += 0.05) points.push_back({c * u - s * v, s * u + c * v, 0.0});
+      for (double z = 0.0; z <= 2.4; z += 0.1) {
+        for (double v : {-0.75, 0.75}) points.push_back({c * u - s * v, s * u + c * v, z});
+      }
+    }
+    return points;
+  };
+  const std::vector<Point3> sweep = passage(1.8, 10.0);
+  const std::vector<Point3> previous = passage(-6.0, 1.8);
+  nav::PlanRequest request;
+  request.sweep = &sweep;
+  request.previous_sweep = &previous;
+  request.T_odom_base = Pose2{0.0, 0.0, yaw};
+  request.corridor_yaw_rad = yaw;
+  const nav::NavPlan on_axes = nav::PlanAhead(request, nav::NavigatorParams{}, VehicleParams{}, nullptr);
+  request.grid_yaw_rad = yaw;
+  const nav::NavPlan along = nav::PlanAhead(request, nav::NavigatorParams{}, VehicleParams{}, nullptr);
+  INFO("on the axes: " << on_axes.why << "; along: " << along.why);
+  CHECK_FALSE(on_axes.ok);
+  REQUIRE(along.ok);
+  // The path is in the odometry frame: it starts at the vehicle and stays inside the passage.
+  CHECK(along.path.front().x_m == Approx(0.0).margin(1e-12));
+  CHECK(along.path.front().y_m == Approx(0.0).margin(1e-12));
+  for (const Point2& p : along.path) {
+    const double v = -s * p.x_m + c * p.y_m;  // across the passage
+    CHECK(std::abs(v) < 0.15);
+  }
+  CHECK(c * along.path.back().x_m + s * along.path.back().y_m == Approx(5.0).margin(0.6));
+}
