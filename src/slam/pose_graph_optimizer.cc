@@ -76,17 +76,19 @@ void Linearise(const PoseGraph& graph, const std::vector<EdgePlacement>& placeme
   }
 }
 
-// x + h on the free vertices, yaw wrapped (g2o's VertexSE2::oplusImpl).
-PoseGraph Update(const PoseGraph& graph, const Eigen::VectorXd& step) {
-  PoseGraph updated = graph;
-  for (std::size_t v = 1; v < updated.vertices.size(); ++v) {
-    GraphPose& pose = updated.vertices[v].T_world_vertex;
+// x + h on the free vertices, yaw wrapped (g2o's VertexSE2::oplusImpl), written into
+// `candidate`, a graph with the same edges: only its poses are overwritten, so no iteration
+// copies the edges.
+void Update(const PoseGraph& graph, const Eigen::VectorXd& step, PoseGraph* candidate) {
+  candidate->vertices[0] = graph.vertices[0];
+  for (std::size_t v = 1; v < graph.vertices.size(); ++v) {
+    const GraphPose& pose = graph.vertices[v].T_world_vertex;
+    GraphPose& updated = candidate->vertices[v].T_world_vertex;
     const std::int64_t offset = 3 * (static_cast<std::int64_t>(v) - 1);
-    pose.x_m += step[offset];
-    pose.y_m += step[offset + 1];
-    pose.yaw_rad = WrapAngle(pose.yaw_rad + step[offset + 2]);
+    updated.x_m = pose.x_m + step[offset];
+    updated.y_m = pose.y_m + step[offset + 1];
+    updated.yaw_rad = WrapAngle(pose.yaw_rad + step[offset + 2]);
   }
-  return updated;
 }
 
 double StateNorm(const PoseGraph& graph) {
@@ -110,6 +112,7 @@ bool OptimizerParams::IsValid(std::string* why) const {
   if (!(step_relative_min >= 0.0)) return fail("step_relative_min must be >= 0");
   if (!(lambda_initial > 0.0) || !std::isfinite(lambda_initial)) return fail("lambda_initial must be finite and > 0");
   if (!(lambda_max >= lambda_initial) || !std::isfinite(lambda_max)) return fail("lambda_max must be finite and >= lambda_initial");
+  if (!(lambda_decrease_min > 0.0 && lambda_decrease_min <= 1.0)) return fail("lambda_decrease_min must be in (0, 1]");
   return true;
 }
 
@@ -184,6 +187,7 @@ Outcome<OptimizeResult> OptimizePoseGraph(const PoseGraph& graph, const Optimize
   double nu = 2.0;
   result.termination = Termination::kIterationsMax;
   std::vector<double> damped_values;
+  PoseGraph candidate = result.graph;  // its poses are overwritten by each step
   for (std::int64_t iteration = 0; iteration < params.iterations_max; ++iteration) {
     // Step 3.
     damped_values = hessian.values();
@@ -202,25 +206,32 @@ Outcome<OptimizeResult> OptimizePoseGraph(const PoseGraph& graph, const Optimize
         result.history.push_back({chi2, lambda, false});
         break;
       }
-      PoseGraph candidate = Update(result.graph, step);
+      Update(result.graph, step, &candidate);
       const double chi2_candidate = Chi2(candidate);
       // Step 4.
       const double predicted = -gradient.dot(step) + lambda * step.dot(damping.cwiseProduct(step));
       const double rho = predicted > 0.0 ? (chi2 - chi2_candidate) / predicted : -1.0;
+      // Step 6, before the decision (as Ceres's function tolerance): a change of chi2 at the
+      // round-off level ends the run whether or not the step is taken.
+      const bool converged = std::isfinite(chi2_candidate) &&
+                             std::abs(chi2 - chi2_candidate) <= params.chi2_relative_decrease_min * chi2;
       if (rho > 0.0 && std::isfinite(chi2_candidate)) {  // Step 5: accept.
         accepted = true;
-        const double decrease = chi2 - chi2_candidate;
-        result.graph = std::move(candidate);
+        std::swap(result.graph.vertices, candidate.vertices);
         chi2 = chi2_candidate;
         ++result.steps_accepted;
         result.history.push_back({chi2, lambda, true});
-        lambda *= std::max(1.0 / 3.0, 1.0 - std::pow(2.0 * rho - 1.0, 3));
+        lambda *= std::max(params.lambda_decrease_min, 1.0 - std::pow(2.0 * rho - 1.0, 3));
         nu = 2.0;
-        if (decrease <= params.chi2_relative_decrease_min * chi2) {  // Step 6.
+        if (converged) {
           result.termination = Termination::kChi2Converged;
           break;
         }
         Linearise(result.graph, placements, &hessian, &gradient);
+      } else if (converged) {
+        result.termination = Termination::kChi2Converged;
+        result.history.push_back({chi2, lambda, false});
+        break;
       }
     }
     if (!accepted) {  // Step 5: reject (also when the damped system was not positive definite).

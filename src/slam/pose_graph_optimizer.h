@@ -8,11 +8,14 @@
 //   3. Damp: solve (H + lambda D) h = -g, D = diag(H) clamped to [1e-6, 1e32] (Marquardt's
 //      scaling, as Ceres: the information of x, y and yaw differs by orders of magnitude).
 //   4. Gain ratio rho = actual / predicted decrease of chi2, predicted = -g^T h + lambda h^T D h.
-//   5. rho > 0: accept, lambda *= max(1/3, 1 - (2 rho - 1)^3); else reject, lambda *= nu,
-//      nu *= 2 (Nielsen 1999; Madsen, Nielsen, Tingleff, "Methods for non-linear least
-//      squares problems", 2004, sec. 3.2). Plain Gauss-Newton (lambda = 0) overshoots on
-//      graphs with a poor initial guess.
-//   6. Stop on a small relative decrease of chi2, a small step, lambda_max or iterations_max.
+//   5. rho > 0: accept, lambda *= max(lambda_decrease_min, 1 - (2 rho - 1)^3); else reject,
+//      lambda *= nu, nu *= 2 (Nielsen 1999; Madsen, Nielsen, Tingleff, "Methods for non-linear
+//      least squares problems", 2004, sec. 3.2, whose bound is 1/3; ours is 1/10, see the
+//      field). Plain Gauss-Newton (lambda = 0) overshoots on graphs with a poor initial guess.
+//   6. Stop when a candidate changes chi2 by less than chi2_relative_decrease_min of chi2,
+//      accepted or not (Ceres's function tolerance: a rejected step whose change is at the
+//      round-off level says the same as a tiny accepted one), on a small step, lambda_max or
+//      iterations_max.
 #pragma once
 
 #include <cstdint>
@@ -32,6 +35,12 @@ struct OptimizerParams {
   double step_relative_min = 1e-12;          // converged when |h| <= this * (|x| + this)
   double lambda_initial = 1e-4;              // Ceres's default (initial trust radius 1e4)
   double lambda_max = 1e16;                  // give up: no step lowers chi2
+  // Smallest factor an accepted step multiplies lambda by. Nielsen (and Ceres) use 1/3; on
+  // pose graphs the damping, not the model, limits the early steps (the smallest
+  // eigenvalues of H are ~1/n^2 of its diagonal on a chain of n poses, so lambda diag(H)
+  // holds back the long-wavelength corrections until lambda is below that), and 1/10 halves
+  // the iterations on SE-Sync's graphs (docs/notes-solver-speed.md, session 4).
+  double lambda_decrease_min = 0.1;
 
   template <class V>
   void VisitFields(V& v) {
@@ -41,6 +50,8 @@ struct OptimizerParams {
     v.Field("step_relative_min", step_relative_min, "", "stop when |step| <= this * (|state| + this)");
     v.Field("lambda_initial", lambda_initial, "", "initial LM damping (times diag(H))");
     v.Field("lambda_max", lambda_max, "", "stop when the damping grows beyond this");
+    v.Field("lambda_decrease_min", lambda_decrease_min, "",
+            "smallest factor an accepted step multiplies the damping by (Nielsen: 1/3)");
   }
   bool IsValid(std::string* why) const;
 };
