@@ -3,6 +3,7 @@
 # new dependency.
 add_library(adit_mapping STATIC
   cross_section.cc
+  plan_void.cc
   mapping_params.cc
   ply.cc
   products.cc

@@ -21,6 +21,8 @@ MapProducts MakeProducts(const VolumetricMap& map, const std::string& pose_sourc
   }
   const MappingParams& params = map.params();
   p.volume = ComputeVoidVolume(map.sections(), params.mesh, params.products);
+  p.void_volume_m3 = map.plan_void().Volume_m3();
+  p.void_area_m2 = map.plan_void().Area_m2();
   p.sections_csv = SectionsCsv(SectionProfiles(map.sections(), params.products.profile_step_m));
   p.elevation_csv = ElevationCsv(map.elevation());
   p.voxels = map.voxels().Counts();
@@ -33,7 +35,9 @@ MapProducts MakeProducts(const VolumetricMap& map, const std::string& pose_sourc
                          .Int("cloud_points", static_cast<std::int64_t>(map.cloud().points_m.size()))
                          .Int("mesh_vertices", static_cast<std::int64_t>(map.mesh().vertices_m.size()))
                          .Int("mesh_faces", static_cast<std::int64_t>(map.mesh().faces.size()))
-                         .Num("void_volume_m3", p.volume.volume_m3)
+                         .Num("void_volume_m3", p.void_volume_m3)
+                         .Num("void_plan_area_m2", p.void_area_m2)
+                         .Num("void_section_sum_m3", p.volume.volume_m3)
                          .Num("void_integrated_m", p.volume.integrated_m)
                          .Num("void_revisit_m", p.volume.revisit_m)
                          .Num("void_gap_m", p.volume.gap_m)

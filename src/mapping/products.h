@@ -19,10 +19,13 @@ struct MapProducts {
   std::optional<std::string> mesh_ply;
   std::string sections_csv;
   std::string elevation_csv;
-  VoidVolume volume;
+  VoidVolume volume;          // the section sum (single drifts; junctions double-count)
+  double void_volume_m3 = 0.0;  // the plan grid's union of the slabs (mapping/plan_void.h): reported
+  double void_area_m2 = 0.0;    // its plan area
   VoxelCounts voxels;
   std::vector<std::string> missing;  // "mesh.ply: mesh has no faces ..."
-  // One JSON object (no newline): counts, the void volume and the voxel volume, and
+  // One JSON object (no newline): counts, the void volume (void_volume_m3: the plan grid;
+  // void_section_sum_m3: the section sum, as before) and the voxel volume, and
   // pose_source naming where the poses came from.
   std::string summary_json;
 };

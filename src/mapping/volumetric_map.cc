@@ -74,6 +74,31 @@ void VolumetricMap::AdvanceRoute(const Eigen::Isometry3d& T_map_base) {
   while (next_elevation_m_ <= route_m_) next_elevation_m_ += params_.products.elevation_step_m;
 }
 
+// The slab between this section and the last one joins the plan void grid, under the rules
+// of the section sum (mapping/void_volume.h): a section without an area breaks the chain,
+// and sections farther apart than ring_gap_max_m (a dropout) are not joined.
+void VolumetricMap::AddToPlanVoid(const CrossSection& section, const Eigen::Isometry3d& T_base_sensor) {
+  if (section.area_m2 <= 0.0) {
+    last_profile_ = ColumnProfile{};
+    return;
+  }
+  const Eigen::Isometry3d T_base_map = section.T_map_base.inverse();
+  std::vector<Eigen::Vector2d> ring_base_yz;
+  ring_base_yz.reserve(section.ring_map_m.size());
+  for (std::size_t i = 0; i < section.ring_map_m.size(); ++i) {
+    if (!section.valid[i]) continue;
+    const Eigen::Vector3d p = T_base_map * section.ring_map_m[i];
+    ring_base_yz.emplace_back(p.y(), p.z());
+  }
+  ColumnProfile profile =
+      MakeColumnProfile(ring_base_yz, T_base_sensor.translation().x(), section.T_map_base, kPlanVoidSample_m);
+  if (!last_profile_.empty() && (section.origin_map_m - last_profile_origin_).norm() <= params_.mesh.ring_gap_max_m) {
+    plan_void_.AddSlab(last_profile_, profile);
+  }
+  last_profile_ = std::move(profile);
+  last_profile_origin_ = section.origin_map_m;
+}
+
 Status VolumetricMap::AddScan(TimeUs time_us, const LaserScan& scan, double tilt_rad, const SensorInfo& sensor,
                               const Eigen::Isometry3d& T_map_base) {
   if (Status s = Check(time_us, scan, sensor, T_map_base)) return s;
@@ -107,11 +132,12 @@ Status VolumetricMap::AddScan(TimeUs time_us, const LaserScan& scan, double tilt
   if (!Moved(&last_ring_origin_, sensor.id, origin, params_.mesh.ring_spacing_m)) return std::nullopt;
   CrossSection section = MakeCrossSection(time_us, scan, T_base_sensor, T_map_base, route_m_);
   mesh_.Add(section);
+  if (!section_sensor_ && section.area_m2 > 0.0) section_sensor_ = sensor.id;
+  if (section_sensor_ && *section_sensor_ == sensor.id) AddToPlanVoid(section, T_base_sensor);
   // The ring now lives in the mesh; a section keeps only its measures (a 1.5 km drift keeps
   // 15 000 sections: their rings would be 100 MB).
   section.ring_map_m = {};
   section.valid = {};
-  if (!section_sensor_ && section.area_m2 > 0.0) section_sensor_ = sensor.id;
   if (section_sensor_ && *section_sensor_ == sensor.id) {
     sections_.push_back(std::move(section));
     ++stats_.sections;

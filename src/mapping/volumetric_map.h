@@ -24,6 +24,7 @@
 #include "mapping/cross_section.h"
 #include "mapping/mapping_params.h"
 #include "mapping/mesh_types.h"
+#include "mapping/plan_void.h"
 #include "mapping/section_mesh.h"
 #include "mapping/void_volume.h"
 #include "mapping/voxel_map.h"
@@ -57,6 +58,13 @@ class VolumetricMap {
   // Kept cross-sections of the section sensor (the first cross-plane laser that gave one).
   const std::vector<CrossSection>& sections() const { return sections_; }
   const std::vector<ElevationSample>& elevation() const { return elevation_; }
+  // The void swept by the sections as a plan grid of column heights (mapping/plan_void.h):
+  // the union of the slabs, so a junction, a room or a drift driven twice counts once.
+  const PlanVoidGrid& plan_void() const { return plan_void_; }
+  static constexpr double kPlanVoidCell_m = 0.05;    // 5 cm plan cells
+  // Lateral samples of a section's column profile: 2 cm, so the taper at a wall (one sample
+  // wide, unbiased over one pass) adds at most 0.5 % to a 4 m drift seen twice.
+  static constexpr double kPlanVoidSample_m = 0.02;
   const VolumetricMapStats& stats() const { return stats_; }
   const MappingParams& params() const { return params_; }
 
@@ -64,6 +72,7 @@ class VolumetricMap {
   explicit VolumetricMap(const MappingParams& params) : params_(params), voxels_(params.voxels), mesh_(params.mesh) {}
   Status Check(TimeUs time_us, const LaserScan& scan, const SensorInfo& sensor, const Eigen::Isometry3d& T_map_base) const;
   void AdvanceRoute(const Eigen::Isometry3d& T_map_base);
+  void AddToPlanVoid(const CrossSection& section, const Eigen::Isometry3d& T_base_sensor);
   bool Moved(std::map<std::uint16_t, Eigen::Vector3d>* last, std::uint16_t id, const Eigen::Vector3d& p, double spacing_m);
 
   MappingParams params_;
@@ -71,6 +80,9 @@ class VolumetricMap {
   SectionMeshBuilder mesh_;
   PointCloud3 cloud_;
   std::vector<CrossSection> sections_;
+  PlanVoidGrid plan_void_{kPlanVoidCell_m};
+  ColumnProfile last_profile_;                      // of the last kept section (empty: chain broken)
+  Eigen::Vector3d last_profile_origin_ = Eigen::Vector3d::Zero();
   std::optional<std::uint16_t> section_sensor_;
   std::map<std::uint16_t, Eigen::Vector3d> last_cloud_origin_, last_ring_origin_;  // by sensor id
   std::vector<ElevationSample> elevation_;

@@ -8,9 +8,17 @@
 //   3. Mesh to true surface: the distance of every mesh vertex, and of 4 samples per face
 //      (centroid and edge midpoints, weighted by face area), to the world's walls (2-D
 //      distance to the segments: walls are vertical), floor and roof (vertical distance).
-//   4. Void volume against the world's, integrated on a 2 cm plan grid between the first
-//      and last section planes (only for the built single-drift worlds: the fixtures have
-//      junctions, where a section's swept area is not the junction's volume).
+//   4. Void volume against the world's. The true volume of the swept region: for each pair
+//      of consecutive kept sections (at their TRUE poses, joined under the map's own gap
+//      rule) the plan strip between their plane traces, reaching sideways along each plane
+//      as far as the sensor sees the walls (a level 2-D ray along the plane from the sensor
+//      to the first wall, at most the laser's range: down a cross-cut or across a room it
+//      reaches the far wall); the union of the strips on a 2 cm plan grid, each covered cell
+//      counting the world's ceiling minus floor there (0 outside the world's free space).
+//      That is the world's void where the section planes passed in sight of the laser,
+//      computed from the world's geometry, not from any return. For the built single-drift
+//      worlds the volume between the first and last section planes is printed as well
+//      (true_volume_planes_m3: the figure of the earlier docs).
 // Usage: mapping_eval (straight|ramp|bend|SCENARIO.yaml) OUT_DIR [--fov-deg D] [--beams N]
 // Prints one JSON line of figures; writes the map's products into OUT_DIR.
 #include <algorithm>
@@ -31,6 +39,7 @@
 #include "run/runner.h"
 #include "run/scenario.h"
 #include "run/scenario_yaml.h"
+#include "sim/ray_cast.h"
 #include "sim/world.h"
 
 namespace adit {
@@ -171,6 +180,90 @@ double TrueVolume(const sim::World& world, const mapping::CrossSection& first, c
   return volume;
 }
 
+// Step 4: the world's void over the union of the true sections' strips (see the header).
+struct TrueSwept {
+  double volume_m3 = 0.0;
+  double area_m2 = 0.0;
+};
+
+TrueSwept TrueSweptVolume(const sim::World& world, const std::vector<mapping::CrossSection>& sections,
+                          double sensor_x_m, double gap_max_m, double range_max_m) {
+  constexpr double kCell_m = 0.02, kChunk_m = 0.1;
+  constexpr int kTile = 64;
+  std::map<std::pair<std::int64_t, std::int64_t>, std::vector<std::uint8_t>> covered;
+  auto floor_div = [](std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); };
+  struct Trace {
+    Eigen::Vector2d o = Eigen::Vector2d::Zero(), l = Eigen::Vector2d::Zero(), f = Eigen::Vector2d::Zero();  // plan origin, lateral, forward
+    double lo = 0.0, hi = 0.0;  // lateral extent (right wall negative, left wall positive)
+  };
+  auto trace_of = [&](const mapping::CrossSection& s) {
+    Trace tr;
+    const Eigen::Matrix3d& R = s.T_map_base.linear();
+    tr.l = R.col(1).head<2>().normalized();
+    tr.f = Eigen::Vector2d(tr.l.y(), -tr.l.x());
+    tr.o = (s.T_map_base * Eigen::Vector3d(sensor_x_m, 0.0, 0.0)).head<2>();
+    const Point2 from{s.origin_map_m.x(), s.origin_map_m.y()};
+    const double sensor_y = (s.origin_map_m.head<2>() - tr.o).dot(tr.l);
+    const sim::RayHit2 left = sim::CastRay2(world, from, tr.l.x(), tr.l.y(), range_max_m);
+    const sim::RayHit2 right = sim::CastRay2(world, from, -tr.l.x(), -tr.l.y(), range_max_m);
+    tr.hi = sensor_y + (left.hit ? left.t : range_max_m);
+    tr.lo = sensor_y - (right.hit ? right.t : range_max_m);
+    return tr;
+  };
+  const mapping::CrossSection* prev = nullptr;
+  Trace a;
+  for (const mapping::CrossSection& s : sections) {
+    if (s.area_m2 <= 0.0) {
+      prev = nullptr;
+      continue;
+    }
+    const Trace b = trace_of(s);
+    if (prev != nullptr && (s.origin_map_m - prev->origin_map_m).norm() <= gap_max_m && a.f.dot(b.f) > 0.0) {
+      const double lo = std::min(a.lo, b.lo), hi = std::max(a.hi, b.hi);
+      for (double y0 = lo; y0 < hi; y0 += kChunk_m) {
+        const double y1 = y0 + kChunk_m;
+        Eigen::Vector2d bl = a.o + y0 * a.l, bh = bl;
+        for (const Eigen::Vector2d& c : {Eigen::Vector2d(a.o + y1 * a.l), Eigen::Vector2d(b.o + y0 * b.l),
+                                         Eigen::Vector2d(b.o + y1 * b.l)}) {
+          bl = bl.cwiseMin(c), bh = bh.cwiseMax(c);
+        }
+        for (std::int64_t iy = static_cast<std::int64_t>(std::floor(bl.y() / kCell_m)) - 1;
+             iy <= static_cast<std::int64_t>(std::ceil(bh.y() / kCell_m)); ++iy) {
+          for (std::int64_t ix = static_cast<std::int64_t>(std::floor(bl.x() / kCell_m)) - 1;
+               ix <= static_cast<std::int64_t>(std::ceil(bh.x() / kCell_m)); ++ix) {
+            const Eigen::Vector2d c((static_cast<double>(ix) + 0.5) * kCell_m, (static_cast<double>(iy) + 0.5) * kCell_m);
+            const double da = (c - a.o).dot(a.f), db = (c - b.o).dot(b.f);
+            if (!(da >= 0.0 && db < 0.0)) continue;
+            const double t = da / (da - db);
+            const double u = (1.0 - t) * (c - a.o).dot(a.l) + t * (c - b.o).dot(b.l);
+            if (!(u >= y0 && u < y1)) continue;
+            if (u < (1.0 - t) * a.lo + t * b.lo || u > (1.0 - t) * a.hi + t * b.hi) continue;
+            const std::pair<std::int64_t, std::int64_t> key{floor_div(ix, kTile), floor_div(iy, kTile)};
+            std::vector<std::uint8_t>& tile = covered[key];
+            if (tile.empty()) tile.assign(kTile * kTile, 0);
+            tile[static_cast<std::size_t>((iy - key.second * kTile) * kTile + (ix - key.first * kTile))] = 1;
+          }
+        }
+      }
+    }
+    prev = &s;
+    a = b;
+  }
+  TrueSwept out;
+  for (const auto& [key, tile] : covered) {
+    for (int j = 0; j < kTile * kTile; ++j) {
+      if (tile[static_cast<std::size_t>(j)] == 0) continue;
+      const double x = (static_cast<double>(key.first * kTile + j % kTile) + 0.5) * kCell_m;
+      const double y = (static_cast<double>(key.second * kTile + j / kTile) + 0.5) * kCell_m;
+      out.area_m2 += kCell_m * kCell_m;
+      double f = 0.0, c = 0.0;
+      if (!world.FloorAt(x, y, &f) || !world.CeilingAt(x, y, &c)) continue;
+      out.volume_m3 += (c - f) * kCell_m * kCell_m;
+    }
+  }
+  return out;
+}
+
 int Fail(const std::string& message) {
   std::fprintf(stderr, "mapping_eval: %s\n", message.c_str());
   return 1;
@@ -263,14 +356,23 @@ int Main(int argc, char** argv) {
       .Num("face_rms_m", fs.rms)
       .Num("face_p95_m", fs.p95)
       .Num("face_max_m", fs.max)
-      .Num("void_volume_m3", p.volume.volume_m3)
+      .Num("void_volume_m3", p.void_volume_m3)
+      .Num("void_plan_area_m2", p.void_area_m2)
+      .Num("void_section_sum_m3", p.volume.volume_m3)
       .Num("void_revisit_m", p.volume.revisit_m)
       .Num("void_gap_m", p.volume.gap_m)
       .Num("voxel_free_volume_m3", static_cast<double>(p.voxels.free) * 1e-3)
       .Num("add_scan_mean_us", map.stats().scans > 0 ? 1e6 * add_s / static_cast<double>(map.stats().scans) : 0.0);
-  if (built && map.sections().size() >= 2) {
-    const double v_true = TrueVolume(world.value(), map.sections().front(), map.sections().back());
-    line.Num("true_volume_m3", v_true).Num("volume_error_pct", 100.0 * (p.volume.volume_m3 - v_true) / v_true);
+  if (map.sections().size() >= 2) {
+    const TrueSwept truth_swept = TrueSweptVolume(world.value(), map.sections(), upward->T_base_sensor.x_m,
+                                                  map.params().mesh.ring_gap_max_m, scenario.upward.laser.range_max_m);
+    const double v_true = truth_swept.volume_m3;
+    line.Num("true_volume_m3", v_true)
+        .Num("true_plan_area_m2", truth_swept.area_m2)
+        .Num("volume_error_pct", 100.0 * (p.void_volume_m3 - v_true) / v_true)
+        .Num("section_sum_error_pct", 100.0 * (p.volume.volume_m3 - v_true) / v_true)
+        .Num("voxel_free_error_pct", 100.0 * (static_cast<double>(p.voxels.free) * 1e-3 - v_true) / v_true);
+    if (built) line.Num("true_volume_planes_m3", TrueVolume(world.value(), map.sections().front(), map.sections().back()));
   }
   std::fputs(line.Finish().c_str(), stdout);
   return 0;

@@ -44,6 +44,10 @@ TEST_CASE("box tunnel: void volume is width x height x length, mesh on the walls
   const double expected = box.width_m * box.height_m * FirstToLastCentroid(map);
   CHECK(p.volume.volume_m3 == Approx(expected).epsilon(0.002));
   CHECK(p.volume.volume_m3 == Approx(4.0 * 2.2 * 20.0).epsilon(0.01));
+  // The plan grid (the reported void_volume_m3) agrees with the section sum in one drift.
+  CHECK(p.void_volume_m3 == Approx(expected).epsilon(0.005));
+  CHECK(p.void_area_m2 >= box.width_m * (FirstToLastCentroid(map) - 0.05));  // 5 cm cells at the ends; plus the edge tapers
+  CHECK(p.void_area_m2 <= (box.width_m + 0.1) * (FirstToLastCentroid(map) + 0.1));
   REQUIRE(map.mesh().faces.size() > 1000);
   double worst_vertex = 0.0, worst_face = 0.0;
   for (const Eigen::Vector3d& v : map.mesh().vertices_m) worst_vertex = std::max(worst_vertex, box.Distance(v));
@@ -122,6 +126,8 @@ TEST_CASE("a drift driven out and back counts its volume once") {
   const MapProducts p = MakeProducts(map, "test");
   CHECK(p.volume.volume_m3 == Approx(4.0 * 2.2 * 20.0).epsilon(0.02));
   CHECK(p.volume.revisit_m > 18.0);
+  // The plan grid counts the second pass once without any revisit rule: the union.
+  CHECK(p.void_volume_m3 == Approx(4.0 * 2.2 * 20.0).epsilon(0.01));
 }
 
 TEST_CASE("a dropout leaves a gap: not integrated, not meshed") {
@@ -140,6 +146,7 @@ TEST_CASE("a dropout leaves a gap: not integrated, not meshed") {
   const MapProducts p = MakeProducts(map, "test");
   CHECK(p.volume.gap_m == Approx(3.04).margin(0.05));
   CHECK(p.volume.volume_m3 == Approx(4.0 * 2.2 * (20.0 - 3.04)).epsilon(0.01));
+  CHECK(p.void_volume_m3 == Approx(4.0 * 2.2 * (20.0 - 3.04)).epsilon(0.01));  // the gap is not filled
   for (const auto& f : map.mesh().faces) {
     const double x = map.mesh().vertices_m[f[0]].x();
     CHECK_FALSE((x > 8.5 && x < 10.5));
