@@ -10,7 +10,6 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <map>
 #include <utility>
 #include <vector>
 
@@ -37,24 +36,39 @@ class BlockSparseMatrix {
   BlockSparseMatrix(std::int64_t block_count, const std::vector<std::pair<std::int64_t, std::int64_t>>& pairs)
       : block_count_(block_count) {
     ADIT_CHECK(block_count > 0);
-    std::vector<std::vector<std::int64_t>> rows_by_column(block_count);
+    // The row blocks of each block column, in one array (counting sort by column, then each
+    // column sorted and de-duplicated): no per-column containers, no map.
+    std::vector<std::int64_t> column_fill(block_count + 1, 0);
     for (const auto& [a, b] : pairs) {
       ADIT_CHECK(a >= 0 && a < block_count && b >= 0 && b < block_count);
-      if (a == b) continue;
-      rows_by_column[a < b ? b : a].push_back(a < b ? a : b);
+      if (a != b) ++column_fill[std::max(a, b) + 1];
+    }
+    for (std::int64_t j = 0; j < block_count; ++j) column_fill[j + 1] += column_fill[j];
+    std::vector<std::int64_t> rows(static_cast<std::size_t>(column_fill[block_count]));
+    {
+      std::vector<std::int64_t> next(column_fill.begin(), column_fill.end() - 1);
+      for (const auto& [a, b] : pairs) {
+        if (a != b) rows[static_cast<std::size_t>(next[std::max(a, b)]++)] = std::min(a, b);
+      }
+    }
+    block_row_starts_.assign(block_count + 1, 0);
+    block_rows_.reserve(rows.size());
+    for (std::int64_t j = 0; j < block_count; ++j) {
+      const auto begin = rows.begin() + column_fill[j];
+      const auto end = rows.begin() + column_fill[j + 1];
+      std::sort(begin, end);
+      block_rows_.insert(block_rows_.end(), begin, std::unique(begin, end));
+      block_row_starts_[j + 1] = static_cast<std::int64_t>(block_rows_.size());
     }
     pattern_.dimension = block_count * B;
     pattern_.column_starts.assign(pattern_.dimension + 1, 0);
+    const std::int64_t off_diagonal = static_cast<std::int64_t>(block_rows_.size());
+    pattern_.row_indices.reserve(static_cast<std::size_t>(off_diagonal * B * B + block_count * B * (B + 1) / 2));
     for (std::int64_t j = 0; j < block_count; ++j) {
-      std::vector<std::int64_t>& rows = rows_by_column[j];
-      std::sort(rows.begin(), rows.end());
-      rows.erase(std::unique(rows.begin(), rows.end()), rows.end());
-      for (std::int64_t k = 0; k < static_cast<std::int64_t>(rows.size()); ++k) slots_[{rows[k], j}] = Slot{j, k};
-      diagonal_rank_.push_back(static_cast<std::int64_t>(rows.size()));
       for (int c = 0; c < B; ++c) {
         const std::int64_t column = j * B + c;
-        for (const std::int64_t i : rows) {
-          for (int r = 0; r < B; ++r) pattern_.row_indices.push_back(i * B + r);
+        for (std::int64_t k = block_row_starts_[j]; k < block_row_starts_[j + 1]; ++k) {
+          for (int r = 0; r < B; ++r) pattern_.row_indices.push_back(block_rows_[k] * B + r);
         }
         for (int r = 0; r <= c; ++r) pattern_.row_indices.push_back(j * B + r);
         pattern_.column_starts[column + 1] = static_cast<std::int64_t>(pattern_.row_indices.size());
@@ -72,8 +86,12 @@ class BlockSparseMatrix {
 
   // The slot of the off-diagonal block (row_block, column_block), row_block < column_block.
   Slot OffDiagonalSlot(std::int64_t row_block, std::int64_t column_block) const {
-    ADIT_CHECK(row_block < column_block);
-    return slots_.at({row_block, column_block});
+    ADIT_CHECK(row_block < column_block && column_block < block_count_);
+    const auto begin = block_rows_.begin() + block_row_starts_[column_block];
+    const auto end = block_rows_.begin() + block_row_starts_[column_block + 1];
+    const auto it = std::lower_bound(begin, end, row_block);
+    ADIT_CHECK(it != end && *it == row_block);  // a block of the pattern
+    return Slot{column_block, static_cast<std::int64_t>(it - begin)};
   }
 
   // Adds `block` at (i, j) of the stored upper part: i < j through its slot.
@@ -87,7 +105,7 @@ class BlockSparseMatrix {
   // Adds the upper triangle of the symmetric `block` at (j, j).
   void AddDiagonal(std::int64_t j, const Block& block) {
     for (int c = 0; c < B; ++c) {
-      const std::int64_t start = pattern_.column_starts[j * B + c] + diagonal_rank_[j] * B;
+      const std::int64_t start = pattern_.column_starts[j * B + c] + (block_row_starts_[j + 1] - block_row_starts_[j]) * B;
       for (int r = 0; r <= c; ++r) values_[start + r] += block(r, c);
     }
   }
@@ -111,8 +129,8 @@ class BlockSparseMatrix {
   std::int64_t block_count_ = 0;
   SparsePattern pattern_;
   std::vector<double> values_;
-  std::map<std::pair<std::int64_t, std::int64_t>, Slot> slots_;
-  std::vector<std::int64_t> diagonal_rank_;
+  std::vector<std::int64_t> block_row_starts_;  // block column j: block_rows_[starts[j], starts[j + 1])
+  std::vector<std::int64_t> block_rows_;        // the off-diagonal row blocks, increasing
 };
 
 }  // namespace adit::slam

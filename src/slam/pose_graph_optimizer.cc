@@ -77,18 +77,29 @@ void Linearise(const PoseGraph& graph, const std::vector<EdgePlacement>& placeme
 }
 
 // x + h on the free vertices, yaw wrapped (g2o's VertexSE2::oplusImpl), written into
-// `candidate`, a graph with the same edges: only its poses are overwritten, so no iteration
-// copies the edges.
-void Update(const PoseGraph& graph, const Eigen::VectorXd& step, PoseGraph* candidate) {
-  candidate->vertices[0] = graph.vertices[0];
+// `candidate` (the graph's vertices, overwritten: no iteration allocates or copies edges).
+void Update(const PoseGraph& graph, const Eigen::VectorXd& step, std::vector<GraphVertex>* candidate) {
+  (*candidate)[0] = graph.vertices[0];
   for (std::size_t v = 1; v < graph.vertices.size(); ++v) {
     const GraphPose& pose = graph.vertices[v].T_world_vertex;
-    GraphPose& updated = candidate->vertices[v].T_world_vertex;
+    GraphPose& updated = (*candidate)[v].T_world_vertex;
     const std::int64_t offset = 3 * (static_cast<std::int64_t>(v) - 1);
     updated.x_m = pose.x_m + step[offset];
     updated.y_m = pose.y_m + step[offset + 1];
     updated.yaw_rad = WrapAngle(pose.yaw_rad + step[offset + 2]);
   }
+}
+
+// Chi2 (slam/pose_graph.h) of the graph's edges at the poses `vertices`: the same sum in
+// the same order, so the same bits as Chi2 of the updated graph.
+double Chi2At(const PoseGraph& graph, const std::vector<GraphVertex>& vertices) {
+  double chi2 = 0.0;
+  for (const GraphEdge& edge : graph.edges) {
+    const Vector3 residual =
+        EdgeResidual(vertices[edge.from].T_world_vertex, vertices[edge.to].T_world_vertex, edge, nullptr);
+    chi2 += residual.dot(edge.information * residual);
+  }
+  return chi2;
 }
 
 double StateNorm(const PoseGraph& graph) {
@@ -129,26 +140,25 @@ const char* TerminationName(Termination termination) {
 Status CheckConnected(const PoseGraph& graph) {
   const std::size_t n = graph.vertices.size();
   if (n == 0) return std::nullopt;
-  std::vector<std::vector<std::int64_t>> neighbours(n);
-  for (const GraphEdge& edge : graph.edges) {
-    neighbours[edge.from].push_back(edge.to);
-    neighbours[edge.to].push_back(edge.from);
-  }
-  std::vector<bool> reached(n, false);
-  std::vector<std::int64_t> stack = {0};
-  reached[0] = true;
-  while (!stack.empty()) {  // bounded: each vertex is pushed at most once
-    const std::int64_t v = stack.back();
-    stack.pop_back();
-    for (const std::int64_t w : neighbours[v]) {
-      if (!reached[w]) {
-        reached[w] = true;
-        stack.push_back(w);
-      }
+  // Union-find with path halving: one array, no adjacency lists (each call of the optimizer
+  // runs this, and fresh memory is a large part of the set-up time on large graphs).
+  std::vector<std::int64_t> parent(n);
+  for (std::size_t v = 0; v < n; ++v) parent[v] = static_cast<std::int64_t>(v);
+  const auto root = [&parent](std::int64_t v) {
+    while (parent[static_cast<std::size_t>(v)] != v) {  // bounded: each step halves the path
+      parent[static_cast<std::size_t>(v)] = parent[static_cast<std::size_t>(parent[static_cast<std::size_t>(v)])];
+      v = parent[static_cast<std::size_t>(v)];
     }
+    return v;
+  };
+  for (const GraphEdge& edge : graph.edges) {
+    const std::int64_t a = root(edge.from);
+    const std::int64_t b = root(edge.to);
+    if (a != b) parent[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
   }
+  const std::int64_t anchor = root(0);
   for (std::size_t v = 0; v < n; ++v) {
-    if (!reached[v]) {
+    if (root(static_cast<std::int64_t>(v)) != anchor) {
       return Error{"vertex " + std::to_string(graph.vertices[v].id) + " is not connected to vertex " +
                    std::to_string(graph.vertices[0].id) + " (the anchor)"};
     }
@@ -170,7 +180,7 @@ Outcome<OptimizeResult> OptimizePoseGraph(const PoseGraph& graph, const Optimize
   Matrix3Blocks hessian(static_cast<std::int64_t>(graph.vertices.size()) - 1, pairs);
   const std::vector<EdgePlacement> placements = PlaceEdges(graph, &hessian);
   SparseCholesky cholesky;
-  if (Status status = cholesky.Analyze(hessian.pattern())) return *status;
+  if (Status status = cholesky.Analyze(hessian.pattern(), 3)) return *status;
 
   OptimizeResult result;
   result.linear_solver = SparseCholesky::Mode();
@@ -187,7 +197,7 @@ Outcome<OptimizeResult> OptimizePoseGraph(const PoseGraph& graph, const Optimize
   double nu = 2.0;
   result.termination = Termination::kIterationsMax;
   std::vector<double> damped_values;
-  PoseGraph candidate = result.graph;  // its poses are overwritten by each step
+  std::vector<GraphVertex> candidate = result.graph.vertices;  // overwritten by each step
   for (std::int64_t iteration = 0; iteration < params.iterations_max; ++iteration) {
     // Step 3.
     damped_values = hessian.values();
@@ -207,7 +217,7 @@ Outcome<OptimizeResult> OptimizePoseGraph(const PoseGraph& graph, const Optimize
         break;
       }
       Update(result.graph, step, &candidate);
-      const double chi2_candidate = Chi2(candidate);
+      const double chi2_candidate = Chi2At(result.graph, candidate);
       // Step 4.
       const double predicted = -gradient.dot(step) + lambda * step.dot(damping.cwiseProduct(step));
       const double rho = predicted > 0.0 ? (chi2 - chi2_candidate) / predicted : -1.0;
@@ -217,7 +227,7 @@ Outcome<OptimizeResult> OptimizePoseGraph(const PoseGraph& graph, const Optimize
                              std::abs(chi2 - chi2_candidate) <= params.chi2_relative_decrease_min * chi2;
       if (rho > 0.0 && std::isfinite(chi2_candidate)) {  // Step 5: accept.
         accepted = true;
-        std::swap(result.graph.vertices, candidate.vertices);
+        std::swap(result.graph.vertices, candidate);
         chi2 = chi2_candidate;
         ++result.steps_accepted;
         result.history.push_back({chi2, lambda, true});
@@ -261,7 +271,7 @@ Outcome<NormalEquations> SolveNormalEquations(const PoseGraph& graph) {
   Linearise(graph, placements, &hessian, &equations.gradient);
   equations.hessian_dense = hessian.ToDense();
   SparseCholesky cholesky;
-  if (Status status = cholesky.Analyze(hessian.pattern())) return *status;
+  if (Status status = cholesky.Analyze(hessian.pattern(), 3)) return *status;
   if (Status status = cholesky.Factorize(hessian.values())) return *status;
   const Eigen::VectorXd minus_gradient = -equations.gradient;
   if (Status status = cholesky.Solve(minus_gradient, &equations.step_sparse)) return *status;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <utility>
 
 #include <cholmod.h>
 
@@ -83,73 +84,115 @@ SparseCholesky::~SparseCholesky() = default;
 
 const char* SparseCholesky::Mode() { return "cholmod simplicial, AMD ordering"; }
 
-Status SparseCholesky::Analyze(const SparsePattern& pattern) {
+Status SparseCholesky::Analyze(const SparsePattern& pattern, int block_size) {
   ADIT_CHECK(pattern.dimension > 0);
   ADIT_CHECK(static_cast<std::int64_t>(pattern.column_starts.size()) == pattern.dimension + 1);
   ADIT_CHECK(static_cast<std::int64_t>(pattern.row_indices.size()) == pattern.column_starts.back());
+  ADIT_CHECK(block_size >= 1 && pattern.dimension % block_size == 0);
   Impl& impl = *impl_;
   impl.FreeAll();
   const std::size_t n = static_cast<std::size_t>(pattern.dimension);
   const std::size_t nnz = pattern.row_indices.size();
 
-  // The ordering, from the caller's pattern: AMD, postordered.
+  // The ordering: AMD, postordered, of the block graph; scalar k of block b is b * B + k.
   {
-    const std::vector<SuiteSparse_long> starts(pattern.column_starts.begin(), pattern.column_starts.end());
-    const std::vector<SuiteSparse_long> rows(pattern.row_indices.begin(), pattern.row_indices.end());
-    cholmod_sparse* original = AllocateUpper(n, starts, rows, &impl.common);
-    if (original == nullptr) return Error{"cholmod: cannot allocate the matrix"};
+    const std::size_t B = static_cast<std::size_t>(block_size);
+    const std::size_t block_count = n / B;
+    std::vector<SuiteSparse_long> starts(block_count + 1, 0);
+    std::vector<SuiteSparse_long> rows;
+    rows.reserve(nnz / (B * B) + block_count);
+    for (std::size_t j = 0; j < block_count; ++j) {
+      // The last scalar column of block column j holds a row of every block in it.
+      const std::size_t column = j * B + B - 1;
+      for (std::int64_t k = pattern.column_starts[column]; k < pattern.column_starts[column + 1]; ++k) {
+        const std::int64_t row = pattern.row_indices[static_cast<std::size_t>(k)];
+        if (row % block_size == 0) rows.push_back(row / block_size);
+      }
+      starts[j + 1] = static_cast<SuiteSparse_long>(rows.size());
+    }
+    cholmod_sparse* blocks = AllocateUpper(block_count, starts, rows, &impl.common);
+    if (blocks == nullptr) return Error{"cholmod: cannot allocate the matrix"};
     impl.UseOrdering(CHOLMOD_AMD);
-    cholmod_factor* ordering = cholmod_l_analyze(original, &impl.common);
+    cholmod_factor* ordering = cholmod_l_analyze(blocks, &impl.common);
     const int status = impl.common.status;
-    cholmod_l_free_sparse(&original, &impl.common);
+    cholmod_l_free_sparse(&blocks, &impl.common);
     if (ordering == nullptr || status != CHOLMOD_OK) {
       if (ordering != nullptr) cholmod_l_free_factor(&ordering, &impl.common);
       return Error{"cholmod: ordering failed (status " + std::to_string(status) + ")"};
     }
-    const auto* perm = static_cast<const SuiteSparse_long*>(ordering->Perm);
-    impl.permutation.assign(perm, perm + n);
+    const auto* block_perm = static_cast<const SuiteSparse_long*>(ordering->Perm);
+    impl.permutation.resize(n);
+    for (std::size_t b = 0; b < block_count; ++b) {
+      for (std::size_t k = 0; k < B; ++k) impl.permutation[b * B + k] = block_perm[b] * block_size + static_cast<SuiteSparse_long>(k);
+    }
     cholmod_l_free_factor(&ordering, &impl.common);
   }
   std::vector<std::int64_t> inverse(n);
   for (std::size_t k = 0; k < n; ++k) inverse[static_cast<std::size_t>(impl.permutation[k])] = static_cast<std::int64_t>(k);
 
   // Entry (r, c) of the caller's upper triangle lands at (min, max) of (inverse[r], inverse[c]).
-  // Two stable counting sorts, by row and then by column, give each column its rows in order.
-  std::vector<std::int64_t> new_row(nnz);
-  std::vector<std::int64_t> new_column(nnz);
+  // Built in place in CHOLMOD's matrix with one nnz-sized temporary (fresh memory is what
+  // this costs on 10^4-vertex graphs, not arithmetic): count each new column, place every
+  // entry in its column, then sort each (short) column by row, carrying the entry's index.
+  impl.matrix = cholmod_l_allocate_sparse(n, n, nnz, /*sorted=*/1, /*packed=*/1, /*stype=*/1, CHOLMOD_REAL,
+                                          &impl.common);
+  if (impl.matrix == nullptr) return Error{"cholmod: cannot allocate the matrix"};
+  auto* starts = static_cast<SuiteSparse_long*>(impl.matrix->p);
+  auto* rows = static_cast<SuiteSparse_long*>(impl.matrix->i);
+  std::fill(starts, starts + n + 1, 0);
   for (std::size_t c = 0; c < n; ++c) {
     for (std::int64_t k = pattern.column_starts[c]; k < pattern.column_starts[c + 1]; ++k) {
-      const std::int64_t a = inverse[static_cast<std::size_t>(pattern.row_indices[static_cast<std::size_t>(k)])];
-      const std::int64_t b = inverse[c];
-      new_row[static_cast<std::size_t>(k)] = std::min(a, b);
-      new_column[static_cast<std::size_t>(k)] = std::max(a, b);
+      const std::int64_t r = pattern.row_indices[static_cast<std::size_t>(k)];
+      ++starts[std::max(inverse[static_cast<std::size_t>(r)], inverse[c]) + 1];
     }
   }
-  const auto counting_order = [n, nnz](const std::vector<std::int64_t>& key, const std::vector<std::int64_t>& input,
-                                       std::vector<SuiteSparse_long>* starts) {
-    starts->assign(n + 1, 0);
-    for (const std::int64_t k : input) ++(*starts)[static_cast<std::size_t>(key[static_cast<std::size_t>(k)]) + 1];
-    for (std::size_t j = 0; j < n; ++j) (*starts)[j + 1] += (*starts)[j];
-    std::vector<SuiteSparse_long> next(starts->begin(), starts->end() - 1);
-    std::vector<std::int64_t> output(nnz);
-    for (const std::int64_t k : input) output[static_cast<std::size_t>(next[static_cast<std::size_t>(key[static_cast<std::size_t>(k)])]++)] = k;
-    return output;
-  };
-  std::vector<std::int64_t> identity(nnz);
-  for (std::size_t k = 0; k < nnz; ++k) identity[k] = static_cast<std::int64_t>(k);
-  std::vector<SuiteSparse_long> starts;
-  const std::vector<std::int64_t> by_row = counting_order(new_row, identity, &starts);
-  const std::vector<std::int64_t> by_column = counting_order(new_column, by_row, &starts);
-  std::vector<SuiteSparse_long> rows(nnz);
-  impl.value_target.assign(nnz, 0);
+  for (std::size_t j = 0; j < n; ++j) starts[j + 1] += starts[j];
+  std::vector<std::int64_t> source(nnz);  // the caller's entry at each place
+  {
+    std::vector<SuiteSparse_long> fill(starts, starts + n);
+    for (std::size_t c = 0; c < n; ++c) {
+      for (std::int64_t k = pattern.column_starts[c]; k < pattern.column_starts[c + 1]; ++k) {
+        const std::int64_t a = inverse[static_cast<std::size_t>(pattern.row_indices[static_cast<std::size_t>(k)])];
+        const std::int64_t b = inverse[c];
+        const std::size_t place = static_cast<std::size_t>(fill[static_cast<std::size_t>(std::max(a, b))]++);
+        rows[place] = std::min(a, b);
+        source[place] = k;
+      }
+    }
+  }
+  // Sort each column by row (rows are distinct: the permutation maps entries one to one).
+  std::vector<std::pair<SuiteSparse_long, std::int64_t>> long_column;
+  for (std::size_t j = 0; j < n; ++j) {
+    const SuiteSparse_long begin = starts[j];
+    const SuiteSparse_long end = starts[j + 1];
+    if (end - begin > 32) {  // a hub vertex: O(d log d), not insertion sort's O(d^2)
+      long_column.clear();
+      for (SuiteSparse_long p = begin; p < end; ++p) long_column.emplace_back(rows[p], source[static_cast<std::size_t>(p)]);
+      std::sort(long_column.begin(), long_column.end());
+      for (SuiteSparse_long p = begin; p < end; ++p) {
+        rows[p] = long_column[static_cast<std::size_t>(p - begin)].first;
+        source[static_cast<std::size_t>(p)] = long_column[static_cast<std::size_t>(p - begin)].second;
+      }
+      continue;
+    }
+    for (SuiteSparse_long p = begin + 1; p < end; ++p) {
+      const SuiteSparse_long row = rows[p];
+      const std::int64_t k = source[static_cast<std::size_t>(p)];
+      SuiteSparse_long q = p;
+      for (; q > begin && rows[q - 1] > row; --q) {
+        rows[q] = rows[q - 1];
+        source[static_cast<std::size_t>(q)] = source[static_cast<std::size_t>(q - 1)];
+      }
+      rows[q] = row;
+      source[static_cast<std::size_t>(q)] = k;
+    }
+  }
+  std::memset(impl.matrix->x, 0, nnz * sizeof(double));
+  impl.value_target.resize(nnz);
   for (std::size_t place = 0; place < nnz; ++place) {
-    const std::int64_t k = by_column[place];
-    rows[place] = new_row[static_cast<std::size_t>(k)];
-    impl.value_target[static_cast<std::size_t>(k)] = static_cast<std::int64_t>(place);
+    impl.value_target[static_cast<std::size_t>(source[place])] = static_cast<std::int64_t>(place);
   }
 
-  impl.matrix = AllocateUpper(n, starts, rows, &impl.common);
-  if (impl.matrix == nullptr) return Error{"cholmod: cannot allocate the matrix"};
   impl.UseOrdering(CHOLMOD_NATURAL);
   impl.factor = cholmod_l_analyze(impl.matrix, &impl.common);
   if (impl.factor == nullptr || impl.common.status != CHOLMOD_OK) {

@@ -39,7 +39,12 @@ class SparseCholesky {
   SparseCholesky& operator=(const SparseCholesky&) = delete;
 
   // Symbolic analysis: ordering and the structure of the factor. Once per pattern.
-  Status Analyze(const SparsePattern& pattern);
+  // block_size > 1: the pattern is made of dense block_size x block_size blocks (the
+  // diagonal blocks' upper triangles full, as slam/block_sparse_matrix.h stores them), and
+  // AMD orders the block graph -- block_size^2 times fewer entries, the same fill (AMD
+  // would find the blocks as supervariables) -- keeping each block's scalars together, as
+  // Ceres's block ordering does.
+  Status Analyze(const SparsePattern& pattern, int block_size = 1);
   // Numeric factorisation of the matrix with these values, in the pattern's order.
   // An error (not a crash) when the matrix is not positive definite.
   Status Factorize(const std::vector<double>& values);
