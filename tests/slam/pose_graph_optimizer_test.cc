@@ -132,6 +132,43 @@ TEST_CASE("iterations_max bounds the loop; chi2 never increases") {
   CHECK(full.value().linear_solver == "cholmod simplicial, AMD ordering");
 }
 
+TEST_CASE("lambda_decrease_min: Nielsen's 1/3 and the default 1/10 reach the same optimum") {
+  // A 300-pose ring with a slow drift: the damping holds back the long-wavelength
+  // correction, so the faster decrease needs fewer linear solves (6 vs 8) to the same chi2.
+  std::vector<GraphPose> truth;
+  const int n = 300;
+  PoseGraph graph = MakeRing(n, 2.5, 0.01, &truth);
+  for (std::size_t v = 1; v < graph.vertices.size(); ++v) {
+    const double f = static_cast<double>(v) / n;  // one slow wave along the ring: a drift
+    graph.vertices[v].T_world_vertex = GraphPose{truth[v].x_m + 1.5 * std::sin(3.14159 * f), truth[v].y_m + f,
+                                                 truth[v].yaw_rad + 0.5 * std::sin(3.14159 * f)};
+  }
+  OptimizerParams nielsen;
+  nielsen.lambda_decrease_min = 1.0 / 3.0;
+  const Outcome<OptimizeResult> slow = OptimizePoseGraph(graph, nielsen);
+  const Outcome<OptimizeResult> fast = OptimizePoseGraph(graph, OptimizerParams{});
+  REQUIRE(slow.ok());
+  REQUIRE(fast.ok());
+  CHECK(fast.value().termination == Termination::kChi2Converged);
+  CHECK(fast.value().chi2_final == Approx(slow.value().chi2_final).epsilon(1e-9));
+  CHECK(fast.value().iterations < slow.value().iterations);
+}
+
+TEST_CASE("a rejected step that changes chi2 by round-off only ends the run") {
+  // From the optimum every step is round-off: the run must stop on the first solve (as
+  // Ceres's function tolerance does), not spend solves raising lambda to lambda_max.
+  const Outcome<PoseGraph> fixture = ReadPoseGraph("fixtures/graphs/ring.g2o");
+  REQUIRE(fixture.ok());
+  const Outcome<OptimizeResult> first = OptimizePoseGraph(fixture.value(), OptimizerParams{});
+  REQUIRE(first.ok());
+  const Outcome<OptimizeResult> again = OptimizePoseGraph(first.value().graph, OptimizerParams{});
+  REQUIRE(again.ok());
+  CHECK(again.value().iterations <= 2);
+  CHECK(again.value().termination != Termination::kLambdaMax);
+  CHECK(again.value().termination != Termination::kIterationsMax);
+  CHECK(again.value().chi2_final <= first.value().chi2_final);
+}
+
 TEST_CASE("two runs on the fixture give the same bytes") {
   const Outcome<PoseGraph> fixture = ReadPoseGraph("fixtures/graphs/ring.g2o");
   REQUIRE(fixture.ok());
@@ -157,6 +194,12 @@ TEST_CASE("errors: a disconnected vertex, too few vertices, invalid params") {
   std::string why;
   CHECK_FALSE(params.IsValid(&why));
   CHECK(why == "lambda_initial must be finite and > 0");
+  params = OptimizerParams{};
+  params.lambda_decrease_min = 0.0;
+  CHECK_FALSE(params.IsValid(&why));
+  CHECK(why == "lambda_decrease_min must be in (0, 1]");
+  params.lambda_decrease_min = 1.5;
+  CHECK_FALSE(params.IsValid(&why));
   CHECK(OptimizerParams{}.IsValid(&why));
 }
 

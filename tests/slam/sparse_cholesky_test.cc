@@ -129,6 +129,59 @@ TEST_CASE("one analysis, many refactorisations and solves: each agrees with a de
   }
 }
 
+TEST_CASE("the block ordering (Analyze with block_size 3) solves as the scalar one") {
+  // AMD on the block graph keeps each block's scalars together; the factor is of the same
+  // matrix, so both agree with the dense LDLT (and with each other to round-off).
+  for (const std::int64_t blocks : {40, 17}) {
+    INFO("blocks " << blocks);
+    const BlockSparseMatrix<3> matrix = MakeRingWithChords(blocks, 3);
+    const Eigen::VectorXd rhs = MakeRhs(3 * blocks);
+    Eigen::VectorXd solutions[2];
+    for (const int block_size : {1, 3}) {
+      SparseCholesky cholesky;
+      REQUIRE_FALSE(cholesky.Analyze(matrix.pattern(), block_size));
+      REQUIRE_FALSE(cholesky.Factorize(matrix.values()));
+      REQUIRE_FALSE(cholesky.Solve(rhs, &solutions[block_size == 1 ? 0 : 1]));
+    }
+    const Eigen::VectorXd dense_solution = Eigen::LDLT<Eigen::MatrixXd>(matrix.ToDense()).solve(rhs);
+    CHECK((solutions[1] - dense_solution).norm() < 1e-12 * dense_solution.norm());
+    CHECK((solutions[0] - solutions[1]).norm() < 1e-12 * dense_solution.norm());
+  }
+}
+
+TEST_CASE("a hub block (columns longer than the insertion-sort bound) is stored right") {
+  // Block 0 is tied to every other block: after AMD its column (or row) holds ~3 x 29
+  // entries, so Analyze sorts it the O(d log d) way; a wrong value map shows as a wrong solve.
+  std::vector<std::pair<std::int64_t, std::int64_t>> pairs;
+  const std::int64_t blocks = 30;
+  for (std::int64_t j = 1; j < blocks; ++j) {
+    pairs.emplace_back(0, j);
+    pairs.emplace_back(j, (j % (blocks - 1)) + 1);
+  }
+  BlockSparseMatrix<3> matrix(blocks, pairs);
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    Block3 block;
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) block(r, c) = 0.05 * std::cos(0.3 * static_cast<double>(k) + r - 2.0 * c);
+    }
+    const std::int64_t i = std::min(pairs[k].first, pairs[k].second);
+    const std::int64_t j = std::max(pairs[k].first, pairs[k].second);
+    if (i != j) matrix.AddOffDiagonal(matrix.OffDiagonalSlot(i, j), block);
+  }
+  for (std::int64_t j = 0; j < blocks; ++j) matrix.AddDiagonal(j, Block3::Identity() * (j == 0 ? 30.0 : 3.0));
+  const Eigen::VectorXd rhs = MakeRhs(3 * blocks);
+  const Eigen::VectorXd dense_solution = Eigen::LDLT<Eigen::MatrixXd>(matrix.ToDense()).solve(rhs);
+  for (const int block_size : {1, 3}) {
+    INFO("block_size " << block_size);
+    SparseCholesky cholesky;
+    REQUIRE_FALSE(cholesky.Analyze(matrix.pattern(), block_size));
+    REQUIRE_FALSE(cholesky.Factorize(matrix.values()));
+    Eigen::VectorXd sparse_solution;
+    REQUIRE_FALSE(cholesky.Solve(rhs, &sparse_solution));
+    CHECK((sparse_solution - dense_solution).norm() < 1e-12 * dense_solution.norm());
+  }
+}
+
 TEST_CASE("a failed factorisation leaves the wrapper usable for the next values") {
   // The optimizer treats a non-positive-definite damped system as a rejected step and
   // factors again with more damping on the same analysis.
