@@ -183,12 +183,17 @@ NormalSystem WithPrior(const NormalSystem& system, const Pose2& T, const Prior& 
   return combined;
 }
 
+// Consecutive steps below dither_step_m that make a run "settled" at iterations_max.
+constexpr int kDitherRuns = 3;
+
 IcpRun RunIcp(const ReferenceModel& model, const PointCloud2& scan, const Pose2& start,
               double L_m, const Prior& prior, const ScanMatchParams& params) {
   IcpRun run;
   run.T_ref_scan = start;
   double gate_m = params.correspondence_m_max;
   std::vector<int> matched_1, matched_2;  // correspondences one and two iterations back
+  int dither_run = 0;  // consecutive steps below dither_step_m with the gate (nearly) settled
+  bool dither_ok = false;
   for (int it = 0; it < params.iterations_max; ++it) {
     run.iterations = it + 1;
     run.system = BuildSystem(model, scan, run.T_ref_scan, gate_m, params);
@@ -211,6 +216,7 @@ IcpRun RunIcp(const ReferenceModel& model, const PointCloud2& scan, const Pose2&
     const double next_gate_m = std::clamp(params.gate_rms_factor * rms_m,
                                           params.correspondence_m_min, gate_m);
     const bool gate_settled = next_gate_m == gate_m;
+    const double gate_m_before = gate_m;
     gate_m = next_gate_m;
     // A repeat of the correspondences of two iterations back is a limit cycle: closest
     // points flip between two neighbours and the steps alternate forever. The pose after
@@ -220,8 +226,18 @@ IcpRun RunIcp(const ReferenceModel& model, const PointCloud2& scan, const Pose2&
       run.converged = true;
       return run;
     }
+    const bool gate_near_settled = gate_m_before - next_gate_m < params.dither_step_m;
+    dither_run = (gate_near_settled && step_scaled.norm() < params.dither_step_m) ? dither_run + 1 : 0;
+    dither_ok = dither_run >= kDitherRuns;
     matched_2 = std::move(matched_1);
     matched_1 = run.system.matched;
+  }
+  // Dithering: on a dense reference the closest points wander among neighbours and the
+  // pose moves by fractions of a millimetre forever (fr079, 360 beams: 478 scans failed so).
+  // A run whose last steps all stayed below dither_step_m has settled to that precision.
+  if (dither_ok) {
+    run.converged = true;
+    return run;
   }
   run.failure = "ICP did not converge in " + std::to_string(params.iterations_max) + " iterations";
   return run;
@@ -353,6 +369,7 @@ bool ScanMatchParams::IsValid(std::string* why) const {
     return fail("poor_fit_inlier_fraction must be in [0, 1]");
   if (!(prior_row_sigma_m > 0.0)) return fail("prior_row_sigma_m must be > 0");
   if (!(prior_chi2_max >= 0.0)) return fail("prior_chi2_max must be >= 0");
+  if (!(dither_step_m >= 0.0)) return fail("dither_step_m must be >= 0");
   return correlative.IsValid(why);
 }
 
@@ -408,6 +425,7 @@ ScanMatchResult MatchScansWithPrior(const PointCloud2& reference, const PointClo
     }
     searched = true;
   }
+  const ScanMatchResult alone = ToResult(run, scan_clean, guess, L_m, params);
   bool prior_used = false;
   if (prior.active && run.failure.empty()) {
     const Pose2 d = Between(guess, run.T_ref_scan);
@@ -423,6 +441,8 @@ ScanMatchResult MatchScansWithPrior(const PointCloud2& reference, const PointClo
   ScanMatchResult result = ToResult(run, scan_clean, guess, L_m, params);  // step 7
   result.used_correlative_search = searched;
   result.used_prior = prior_used;
+  result.T_ref_scan_alone = alone.T_ref_scan;
+  result.alone_ok = alone.ok();
   return result;
 }
 

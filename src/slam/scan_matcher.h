@@ -65,6 +65,11 @@ struct ScanMatchParams {
   // default: a gate at 11.34 (3 dof, 99 %) threw away fr-clinic's gain (2.95 m against
   // 0.47 m), since in a corridor the scan's answer is exactly the one that is wrong.
   double prior_chi2_max = 1e9;
+  // A run still moving at iterations_max is accepted if its last 3 steps were all below this
+  // (scaled metres) with the gate settled to within it: on a dense reference the closest
+  // points wander among neighbours and the pose dithers by 0.1 mm forever (fr079, 360
+  // beams: 478 of 4934 scans failed so, and 32 loop-closure matches on mit-csail). 0: off.
+  double dither_step_m = 1e-3;
   CorrelativeSearchParams correlative;
 
   template <class V>
@@ -91,6 +96,11 @@ struct ScanMatchResult {
   int correspondences = 0;           // scan points matched in the last iteration
   bool used_correlative_search = false;
   bool used_prior = false;           // the prior agreed with the scan and was applied
+  // The scan's own answer, before the prior (steps 4-6 only; equals T_ref_scan without a
+  // prior), and whether it was usable: a caller can compare it with its guess to learn how
+  // good the guess is (Slam2d calibrates its odometry noise this way).
+  Pose2 T_ref_scan_alone;
+  bool alone_ok = false;
   std::string failure;               // empty on success; else why the result is unusable
 
   bool ok() const { return failure.empty(); }
@@ -136,6 +146,7 @@ void ScanMatchParams::VisitFields(V& v) {
   v.Field("poor_fit_inlier_fraction", poor_fit_inlier_fraction, "", "inlier fraction of a poor fit");
   v.Field("prior_row_sigma_m", prior_row_sigma_m, "m", "sigma of one residual row against a pose prior");
   v.Field("prior_chi2_max", prior_chi2_max, "", "largest chi2 of the scan's answer against the prior that still uses it");
+  v.Field("dither_step_m", dither_step_m, "m", "largest step of a run settled at iterations_max; 0 = off");
   v.Group("correlative", correlative, "coarse correlative search (slam/correlative_search.h)");
 }
 

@@ -144,12 +144,16 @@ TEST_CASE("Parameters: defaults valid, every field described, bad values named")
   std::string why;
   REQUIRE(params.IsValid(&why));
   const ParamGroup tree = DescribeParams(params, "scan_matcher");
-  CHECK(tree.fields.size() == 20);
+  CHECK(tree.fields.size() == 21);
   REQUIRE(tree.groups.size() == 1);
   CHECK(tree.groups[0].fields.size() == 7);
   params.points_min = 2;
   CHECK_FALSE(params.IsValid(&why));
   CHECK(why.find("points_min") == 0);
+  params = ScanMatchParams{};
+  params.dither_step_m = -1e-3;
+  CHECK_FALSE(params.IsValid(&why));
+  CHECK(why.find("dither_step_m") == 0);
   params = ScanMatchParams{};
   params.correlative.yaw_step_rad = 0.0;
   CHECK_FALSE(params.IsValid(&why));

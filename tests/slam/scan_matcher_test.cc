@@ -7,6 +7,10 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
 #include "scan_test_worlds.h"
 #include "slam/scan_matcher.h"
 
@@ -211,6 +215,58 @@ TEST_CASE("A pose prior in a featureless corridor: the axis follows the guess, t
   CHECK(std::abs(r.T_ref_scan.x_m - guess.x_m) < 0.001);  // the axis is the guess's
   CHECK(std::abs(r.T_ref_scan.y_m) < 0.005);               // the walls win across it
   CHECK(std::abs(r.T_ref_scan.yaw_rad) < 0.002);
+}
+
+}  // namespace
+}  // namespace adit
+
+namespace adit {
+namespace {
+
+// A 360-beam scan with +-1 cm deterministic range noise (a hash of scan and beam, not a
+// generator), as a cloud.
+PointCloud2 NoisyCloud(const testing::World& world, const Pose2& T_world_sensor, int scan_index) {
+  LaserScan scan = testing::CastScan(world, T_world_sensor, 360);
+  for (std::size_t b = 0; b < scan.ranges_m.size(); ++b) {
+    const std::uint32_t h = static_cast<std::uint32_t>(scan_index) * 2654435761u ^ static_cast<std::uint32_t>(b) * 40503u;
+    scan.ranges_m[b] += (static_cast<float>((h >> 8) % 2000) / 1000.0f - 1.0f) * 0.01f;
+  }
+  return ScanToPointCloud(scan, MountPose{});
+}
+
+TEST_CASE("On a dense noisy reference ICP dithers; a run settled below dither_step_m is accepted") {
+  // fr079's case: 360 beams, the last 5 key scans stacked, so the closest points wander
+  // among neighbours and the pose moves by ~0.1 mm per iteration forever. Walk 40 steps of
+  // 0.1 m through the room; each scan is matched to the five before it.
+  const testing::World world = testing::Room();
+  std::vector<Pose2> path{{-1.0, -0.5, 0.2}};
+  for (int i = 0; i < 40; ++i) path.push_back(path.back() * Pose2{0.1, 0.0, i % 10 < 5 ? 0.03 : -0.03});
+  ScanMatchParams dither_on;
+  ScanMatchParams dither_off;
+  dither_off.dither_step_m = 0.0;
+  int failed_on = 0, failed_off = 0;
+  double error_m_max = 0.0, error_rad_max = 0.0;
+  for (std::size_t i = 5; i < path.size(); ++i) {
+    PointCloud2 reference;
+    for (std::size_t k = i - 5; k < i; ++k) AppendTransformed(NoisyCloud(world, path[k], static_cast<int>(k)), Between(path[i - 1], path[k]), &reference);
+    const PointCloud2 scan = NoisyCloud(world, path[i], static_cast<int>(i));
+    const Pose2 truth = Between(path[i - 1], path[i]);
+    const Pose2 guess = truth * Pose2{0.03, -0.02, 0.01};
+    const ScanMatchResult on = MatchScans(reference, scan, guess, dither_on);
+    const ScanMatchResult off = MatchScans(reference, scan, guess, dither_off);
+    failed_off += off.ok() ? 0 : 1;
+    failed_on += on.ok() ? 0 : 1;
+    if (on.ok()) {
+      error_m_max = std::max(error_m_max, ErrorOf(on.T_ref_scan, truth).translation_m);
+      error_rad_max = std::max(error_rad_max, ErrorOf(on.T_ref_scan, truth).yaw_rad);
+    }
+  }
+  INFO("failed: dither rule off " << failed_off << ", on " << failed_on << " of 36; error max " << error_m_max
+                                  << " m, " << error_rad_max << " rad");
+  CHECK(failed_off > 0);   // the phenomenon is there
+  CHECK(failed_on == 0);   // and the rule accepts those runs
+  CHECK(error_m_max < 0.01);
+  CHECK(error_rad_max < 0.005);
 }
 
 }  // namespace
