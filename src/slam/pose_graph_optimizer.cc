@@ -20,7 +20,51 @@ struct EdgePlacement {
   std::int64_t block_a = kFixed;
   std::int64_t block_b = kFixed;
   Matrix3Blocks::Slot slot;
+  Matrix2 R_a_b_measured;  // R(z_yaw), fixed: computed once, not per linearisation
 };
+
+Matrix2 Rotation(double c, double s) {
+  Matrix2 R;
+  R << c, -s, s, c;
+  return R;
+}
+
+// (cos, sin) of every vertex's yaw: one sincos per vertex instead of two or three per edge.
+void VertexTrig(const std::vector<GraphVertex>& vertices, std::vector<Vector2>* trig) {
+  trig->resize(vertices.size());
+  for (std::size_t v = 0; v < vertices.size(); ++v) {
+    (*trig)[v] = Vector2(std::cos(vertices[v].T_world_vertex.yaw_rad), std::sin(vertices[v].T_world_vertex.yaw_rad));
+  }
+}
+
+// EdgeResidual (slam/pose_graph.cc) with its rotations given: the same expressions on the
+// same cos and sin values, so the same bits (pose_graph_optimizer_test compares the two).
+Vector3 Residual(const GraphPose& T_world_a, const Vector2& trig_a, const GraphPose& T_world_b, const GraphEdge& edge,
+                 const Matrix2& R_a_b_measured, EdgeJacobians* jacobians) {
+  const double c = trig_a[0];
+  const double s = trig_a[1];
+  const Matrix2 R_world_a = Rotation(c, s);
+  const Vector2 t_delta_world(T_world_b.x_m - T_world_a.x_m, T_world_b.y_m - T_world_a.y_m);
+  const Vector2 t_a_b_measured(edge.T_a_b.x_m, edge.T_a_b.y_m);
+  const Vector2 t_a_b = R_world_a.transpose() * t_delta_world;
+  const Vector2 residual_xy = R_a_b_measured.transpose() * (t_a_b - t_a_b_measured);
+  Vector3 residual;
+  residual << residual_xy, WrapAngle(T_world_b.yaw_rad - T_world_a.yaw_rad - edge.T_a_b.yaw_rad);
+  if (jacobians != nullptr) {
+    Matrix2 dRt_dyaw;  // d(R_world_a^T) / d(yaw_a)
+    dRt_dyaw << -s, c, -c, -s;
+    const Matrix2 J_xy_t_b = R_a_b_measured.transpose() * R_world_a.transpose();
+    const Vector2 J_xy_yaw_a = R_a_b_measured.transpose() * (dRt_dyaw * t_delta_world);
+    jacobians->J_residual_pose_a.setZero();
+    jacobians->J_residual_pose_a.block<2, 2>(0, 0) = -J_xy_t_b;
+    jacobians->J_residual_pose_a.block<2, 1>(0, 2) = J_xy_yaw_a;
+    jacobians->J_residual_pose_a(2, 2) = -1.0;
+    jacobians->J_residual_pose_b.setZero();
+    jacobians->J_residual_pose_b.block<2, 2>(0, 0) = J_xy_t_b;
+    jacobians->J_residual_pose_b(2, 2) = 1.0;
+  }
+  return residual;
+}
 
 // Step 1: vertex v is free block v - 1; vertex 0 is the anchor.
 std::int64_t FreeBlock(std::int64_t vertex) { return vertex == 0 ? kFixed : vertex - 1; }
@@ -32,6 +76,7 @@ std::vector<EdgePlacement> PlaceEdges(const PoseGraph& graph, Matrix3Blocks* hes
     EdgePlacement placement;
     placement.block_a = FreeBlock(edge.from);
     placement.block_b = FreeBlock(edge.to);
+    placement.R_a_b_measured = Rotation(std::cos(edge.T_a_b.yaw_rad), std::sin(edge.T_a_b.yaw_rad));
     if (placement.block_a != kFixed && placement.block_b != kFixed && placement.block_a != placement.block_b) {
       placement.slot = hessian->OffDiagonalSlot(std::min(placement.block_a, placement.block_b),
                                                 std::max(placement.block_a, placement.block_b));
@@ -42,16 +87,17 @@ std::vector<EdgePlacement> PlaceEdges(const PoseGraph& graph, Matrix3Blocks* hes
 }
 
 // Step 2: fills H (upper blocks) and g = J^T Omega e at the poses of `graph`.
-void Linearise(const PoseGraph& graph, const std::vector<EdgePlacement>& placements, Matrix3Blocks* hessian,
-               Eigen::VectorXd* gradient) {
+void Linearise(const PoseGraph& graph, const std::vector<EdgePlacement>& placements, std::vector<Vector2>* trig,
+               Matrix3Blocks* hessian, Eigen::VectorXd* gradient) {
   hessian->SetZero();
   gradient->setZero();
+  VertexTrig(graph.vertices, trig);
   for (std::size_t k = 0; k < graph.edges.size(); ++k) {
     const GraphEdge& edge = graph.edges[k];
     const EdgePlacement& placement = placements[k];
     EdgeJacobians J;
-    const Vector3 residual = EdgeResidual(graph.vertices[edge.from].T_world_vertex,
-                                          graph.vertices[edge.to].T_world_vertex, edge, &J);
+    const Vector3 residual = Residual(graph.vertices[edge.from].T_world_vertex, (*trig)[edge.from],
+                                      graph.vertices[edge.to].T_world_vertex, edge, placement.R_a_b_measured, &J);
     const Matrix3 Jt_omega_a = J.J_residual_pose_a.transpose() * edge.information;
     const Matrix3 Jt_omega_b = J.J_residual_pose_b.transpose() * edge.information;
     if (placement.block_a != kFixed) {
@@ -91,12 +137,15 @@ void Update(const PoseGraph& graph, const Eigen::VectorXd& step, std::vector<Gra
 }
 
 // Chi2 (slam/pose_graph.h) of the graph's edges at the poses `vertices`: the same sum in
-// the same order, so the same bits as Chi2 of the updated graph.
-double Chi2At(const PoseGraph& graph, const std::vector<GraphVertex>& vertices) {
+// the same order on the same residuals, so the same bits as Chi2 of the updated graph.
+double Chi2At(const PoseGraph& graph, const std::vector<EdgePlacement>& placements,
+              const std::vector<GraphVertex>& vertices, std::vector<Vector2>* trig) {
+  VertexTrig(vertices, trig);
   double chi2 = 0.0;
-  for (const GraphEdge& edge : graph.edges) {
-    const Vector3 residual =
-        EdgeResidual(vertices[edge.from].T_world_vertex, vertices[edge.to].T_world_vertex, edge, nullptr);
+  for (std::size_t k = 0; k < graph.edges.size(); ++k) {
+    const GraphEdge& edge = graph.edges[k];
+    const Vector3 residual = Residual(vertices[edge.from].T_world_vertex, (*trig)[edge.from],
+                                      vertices[edge.to].T_world_vertex, edge, placements[k].R_a_b_measured, nullptr);
     chi2 += residual.dot(edge.information * residual);
   }
   return chi2;
@@ -192,7 +241,8 @@ Outcome<OptimizeResult> OptimizePoseGraph(const PoseGraph& graph, const Optimize
   Eigen::VectorXd gradient(dimension);
   Eigen::VectorXd step(dimension);
   Eigen::VectorXd damping(dimension);
-  Linearise(result.graph, placements, &hessian, &gradient);  // Step 2
+  std::vector<Vector2> trig;  // (cos, sin) of each vertex's yaw, reused
+  Linearise(result.graph, placements, &trig, &hessian, &gradient);  // Step 2
   double lambda = params.lambda_initial;
   double nu = 2.0;
   result.termination = Termination::kIterationsMax;
@@ -217,7 +267,7 @@ Outcome<OptimizeResult> OptimizePoseGraph(const PoseGraph& graph, const Optimize
         break;
       }
       Update(result.graph, step, &candidate);
-      const double chi2_candidate = Chi2At(result.graph, candidate);
+      const double chi2_candidate = Chi2At(result.graph, placements, candidate, &trig);
       // Step 4.
       const double predicted = -gradient.dot(step) + lambda * step.dot(damping.cwiseProduct(step));
       const double rho = predicted > 0.0 ? (chi2 - chi2_candidate) / predicted : -1.0;
@@ -237,7 +287,7 @@ Outcome<OptimizeResult> OptimizePoseGraph(const PoseGraph& graph, const Optimize
           result.termination = Termination::kChi2Converged;
           break;
         }
-        Linearise(result.graph, placements, &hessian, &gradient);
+        Linearise(result.graph, placements, &trig, &hessian, &gradient);
       } else if (converged) {
         result.termination = Termination::kChi2Converged;
         result.history.push_back({chi2, lambda, false});
@@ -268,7 +318,8 @@ Outcome<NormalEquations> SolveNormalEquations(const PoseGraph& graph) {
   const std::vector<EdgePlacement> placements = PlaceEdges(graph, &hessian);
   NormalEquations equations;
   equations.gradient.resize(hessian.pattern().dimension);
-  Linearise(graph, placements, &hessian, &equations.gradient);
+  std::vector<Vector2> trig;
+  Linearise(graph, placements, &trig, &hessian, &equations.gradient);
   equations.hessian_dense = hessian.ToDense();
   SparseCholesky cholesky;
   if (Status status = cholesky.Analyze(hessian.pattern(), 3)) return *status;

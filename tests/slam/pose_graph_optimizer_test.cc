@@ -69,6 +69,36 @@ TEST_CASE("sparse normal equations and CHOLMOD step equal the dense oracle") {
   CHECK((sparse.step_sparse - dense_step).norm() < 1e-10 * dense_step.norm());
 }
 
+TEST_CASE("the optimizer's residuals are EdgeResidual's, to the bit") {
+  // The optimizer computes residuals with its cached rotations (one sincos per vertex); the
+  // gradient it assembles and the chi2 it reports must be exactly those of EdgeResidual/Chi2.
+  std::vector<GraphPose> truth;
+  PoseGraph graph = MakeRing(9, 2.9, 0.05, &truth);  // yaws across +-pi
+  for (std::size_t v = 1; v < graph.vertices.size(); ++v) {
+    graph.vertices[v].T_world_vertex.x_m += 0.2 * std::sin(1.7 * static_cast<double>(v));
+    graph.vertices[v].T_world_vertex.yaw_rad += 0.3 * std::cos(static_cast<double>(v));
+  }
+  const Outcome<NormalEquations> equations = SolveNormalEquations(graph);
+  REQUIRE(equations.ok());
+  Eigen::VectorXd gradient = Eigen::VectorXd::Zero(3 * (static_cast<std::int64_t>(graph.vertices.size()) - 1));
+  for (const GraphEdge& edge : graph.edges) {
+    EdgeJacobians J;
+    const Vector3 e =
+        EdgeResidual(graph.vertices[edge.from].T_world_vertex, graph.vertices[edge.to].T_world_vertex, edge, &J);
+    const Matrix3 Jt_omega_a = J.J_residual_pose_a.transpose() * edge.information;
+    const Matrix3 Jt_omega_b = J.J_residual_pose_b.transpose() * edge.information;
+    if (edge.from != 0) gradient.segment<3>(3 * (edge.from - 1)) += Jt_omega_a * e;
+    if (edge.to != 0) gradient.segment<3>(3 * (edge.to - 1)) += Jt_omega_b * e;
+  }
+  for (std::int64_t k = 0; k < gradient.size(); ++k) CHECK(equations.value().gradient[k] == gradient[k]);
+  OptimizerParams params;
+  params.iterations_max = 3;
+  const Outcome<OptimizeResult> result = OptimizePoseGraph(graph, params);
+  REQUIRE(result.ok());
+  CHECK(result.value().chi2_initial == Chi2(graph));
+  CHECK(result.value().chi2_final == Chi2(result.value().graph));
+}
+
 TEST_CASE("two parallel edges: the optimum is their weighted mean") {
   PoseGraph graph;
   graph.vertices = {GraphVertex{0, GraphPose{}}, GraphVertex{1, GraphPose{3.0, -1.0, 0.4}}};
