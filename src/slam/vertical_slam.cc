@@ -92,8 +92,9 @@ VerticalSlamUpdate VerticalSlam::AddVerticalScan(TimeUs time_us, const LaserScan
   // Step 3 first: the guess is needed whatever happens to the scan.
   // The horizontal estimate is a plan (2-D) estimate: the distance along the floor, which the
   // plane's u measures, is the plan distance over cos(pitch) (0.125 % more on a 5 % grade).
-  const double forward_m =
-      Between(T_map_base_h_at_scan_, T_map_base_h_).x_m / std::cos(FromIsometry(T_world_base_).pitch_rad);
+  // An odometer that already measures along the floor sets forward_is_plan = false.
+  const double plan_to_floor = params_.forward_is_plan ? 1.0 / std::cos(FromIsometry(T_world_base_).pitch_rad) : 1.0;
+  const double forward_m = Between(T_map_base_h_at_scan_, T_map_base_h_).x_m * plan_to_floor;
   T_map_base_h_at_scan_ = T_map_base_h_;
   Pose2 guess = T_key_base_plane_ * Pose2{forward_m, 0.0, 0.0};
   // The forward distance since the key comes from the horizontal estimate alone, never from

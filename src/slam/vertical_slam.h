@@ -65,6 +65,11 @@ struct VerticalSlamParams {
   double key_distance_m = 4.0;     // forward motion that makes a new key (docs/vertical-slam.md: 0.5 m keys drifted)
   double key_pitch_rad = 0.02;     // ... or this pitch change (1.1 deg)
   double key_yaw_rad = 0.05;       // ... or this yaw: the plane then cuts the drift elsewhere
+  // The horizontal estimate's forward increment is a plan distance (a 2-D pose, and the
+  // simulator's wheel odometry: sim::OdometryModel integrates plan increments), so it is
+  // divided by cos(pitch) for the distance along the floor. false: it is already along the
+  // floor (a real wheel odometer), not divided.
+  bool forward_is_plan = true;
   PlaneMatchParams matcher;
   VerticalFilterParams filters;
 
@@ -73,6 +78,7 @@ struct VerticalSlamParams {
     v.Field("key_distance_m", key_distance_m, "m", "forward motion from the last key that makes a key");
     v.Field("key_pitch_rad", key_pitch_rad, "rad", "pitch change from the last key that makes a key");
     v.Field("key_yaw_rad", key_yaw_rad, "rad", "yaw change from the last key that makes a key");
+    v.Field("forward_is_plan", forward_is_plan, "", "the horizontal forward increment is a plan distance");
     v.Group("matcher", matcher, "vertical-plane matcher (slam/vertical_plane_matcher.h)");
     v.Group("filters", filters, "wall-grazing and floor-hit filters (slam/vertical_slam_filters.h)");
   }

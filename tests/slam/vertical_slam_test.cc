@@ -300,6 +300,34 @@ TEST_CASE("The same calls give the same numbers") {
   CHECK(a.stats.keys == b.stats.keys);
 }
 
+// The horizontal forward step is a plan distance (the simulator's odometry integrates plan
+// increments): pitched on a grade, 1 m of plan is 1 / cos(pitch) along the floor. A scan
+// with no returns fails, so the pose is the guess alone: its plan advance shows the step.
+TEST_CASE("The forward step is a plan distance unless forward_is_plan is false") {
+  auto plan_advance = [](bool forward_is_plan) {
+    VerticalSlamParams params;
+    params.forward_is_plan = forward_is_plan;
+    Pose3 start;
+    start.pitch_rad = -std::atan(0.05);  // nose up on a 5 % grade
+    VerticalSlam slam(params, start);
+    LaserScan empty;
+    empty.range_max_m = 80.0f;
+    empty.ranges_m.assign(181, 0.0f);
+    empty.angle_min_rad = -1.5708f;
+    empty.angle_increment_rad = 0.01745f;
+    slam.AddHorizontal(0, Pose2{0.0, 0.0, 0.0}, PointCloud2{});
+    CHECK_FALSE(slam.AddVerticalScan(0, empty, kVerticalMount).ok());
+    slam.AddHorizontal(13333, Pose2{1.0, 0.0, 0.0}, PointCloud2{});
+    const VerticalSlamUpdate u = slam.AddVerticalScan(13333, empty, kVerticalMount);
+    CHECK_FALSE(u.ok());
+    return u.T_world_base;
+  };
+  const Pose3 plan = plan_advance(true), floor = plan_advance(false);
+  CHECK(plan.x_m == Approx(1.0).margin(1e-9));
+  CHECK(plan.z_m == Approx(0.05).margin(1e-9));
+  CHECK(floor.x_m == Approx(std::cos(std::atan(0.05))).margin(1e-9));
+}
+
 TEST_CASE("Params are validated") {
   VerticalSlamParams params;
   std::string why;
