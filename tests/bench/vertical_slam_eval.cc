@@ -13,7 +13,8 @@
 //   vertical_slam_eval [--horizontal slam2d|odometry|truth] [--no-wall-filter] [--no-floor-filter]
 //                      [--speed 0.5] [--weave 0.3] [--seed 1] [--grade-m 300] [--grade 0.05]
 //                      [--sigma 0.01] (laser range noise, m) [--key-distance 0.5] (m)
-//                      [--key-yaw 0.05] (rad)
+//                      [--key-yaw 0.05] (rad) [--odo-yaw-sigma 0.005] (rad/sqrt m)
+//                      [--odo-distance-sigma 0.02] (m/sqrt m): the wheel odometry's noise
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -47,6 +48,7 @@ struct Options {
   double sigma_m = 0.01;
   double key_distance_m = VerticalSlamParams{}.key_distance_m;
   double key_yaw_rad = VerticalSlamParams{}.key_yaw_rad;
+  sim::OdometryParams odometry;
 };
 
 Options Parse(int argc, char** argv) {
@@ -84,6 +86,10 @@ Options Parse(int argc, char** argv) {
       o.sigma_m = std::atof(next());
     } else if (a == "--key-distance") {
       o.key_distance_m = std::atof(next());
+    } else if (a == "--odo-yaw-sigma") {
+      o.odometry.yaw_sigma_rad_per_sqrt_m = std::atof(next());
+    } else if (a == "--odo-distance-sigma") {
+      o.odometry.distance_sigma_m_per_sqrt_m = std::atof(next());
     } else if (a == "--key-yaw") {
       o.key_yaw_rad = std::atof(next());
     } else if (a == "--grade") {
@@ -117,7 +123,7 @@ int main(int argc, char** argv) {
   sim::LaserParams laser;
   laser.range_sigma_m = o.sigma_m;
   sim::Rng rng(o.seed);
-  sim::OdometryModel odometry(sim::OdometryParams{}, 4);
+  sim::OdometryModel odometry(o.odometry, 4);
 
   VerticalSlamParams params;
   params.filters.wall_filter = o.wall_filter;
