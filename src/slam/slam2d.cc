@@ -54,6 +54,15 @@ bool Slam2dParams::IsValid(std::string* why) const {
       !(odometry_sigma_rad_per_m >= 0.0) || !(odometry_sigma_rad_per_rad >= 0.0)) {
     return fail("slam2d odometry sigmas must be > 0 (proportional parts >= 0)");
   }
+  if (calibration_scans < 1 || calibration_scans > 100000 || calibration_scans_min < 1 ||
+      calibration_scans_min > calibration_scans) {
+    return fail("slam2d calibration_scans must be in 1..100000 and calibration_scans_min in 1..calibration_scans");
+  }
+  if (!(calibration_eigen_min >= 0.0) || !(calibration_inliers_min >= 0.0 && calibration_inliers_min <= 1.0) ||
+      !(calibrated_sigma_rad_per_m >= 0.0) || !(calibration_scale_min > 0.0) ||
+      !(calibration_scale_max >= calibration_scale_min) || !(calibration_step_m_min > 0.0)) {
+    return fail("slam2d calibration: eigen_min >= 0, inliers_min in [0, 1], sigma per m >= 0, 0 < scale_min <= scale_max, step_m_min > 0");
+  }
   if (!matcher.IsValid(why)) return false;
   if (!loop_closure.IsValid(why)) return false;
   return optimizer.IsValid(why);
@@ -70,17 +79,100 @@ void Slam2d::AddOdometry(TimeUs time_us, const Odometry& odometry) {
 }
 
 Pose2 Slam2d::GuessIncrement() const {
-  // Step 1: odometry when both ends are known, else constant velocity.
-  if (odom_latest_ && odom_at_previous_scan_) return Between(*odom_at_previous_scan_, *odom_latest_);
+  // Step 1: odometry when both ends are known (less its calibrated heading bias), else
+  // constant velocity.
+  if (odom_latest_ && odom_at_previous_scan_) {
+    Pose2 increment = Between(*odom_at_previous_scan_, *odom_latest_);
+    increment.yaw_rad += stats_.heading_bias_rad_per_m * std::hypot(increment.x_m, increment.y_m);
+    return increment;
+  }
   return increment_previous_;
+}
+
+double Slam2d::FirmSigmaM(const Pose2& increment) const {
+  return params_.odometry_sigma_m + params_.odometry_sigma_m_per_m * std::hypot(increment.x_m, increment.y_m);
+}
+
+double Slam2d::FirmSigmaRad(const Pose2& increment) const {
+  return params_.odometry_sigma_rad + params_.calibrated_sigma_rad_per_m * std::hypot(increment.x_m, increment.y_m) +
+         params_.odometry_sigma_rad_per_rad * std::abs(increment.yaw_rad);
 }
 
 Matrix3 Slam2d::OdometryInformation(const Pose2& increment) const {
   const double length_m = std::hypot(increment.x_m, increment.y_m);
+  if (params_.odometry_calibration && static_cast<std::int64_t>(heading_z2_.size()) >= params_.calibration_scans_min) {
+    // The firm model times the calibrated scales (stats_ holds the latest).
+    return DiagonalInformation(FirmSigmaM(increment) * stats_.translation_scale,
+                               FirmSigmaRad(increment) * stats_.heading_scale);
+  }
   const double sigma_m = params_.odometry_sigma_m + params_.odometry_sigma_m_per_m * length_m;
   const double sigma_rad = params_.odometry_sigma_rad + params_.odometry_sigma_rad_per_m * length_m +
                            params_.odometry_sigma_rad_per_rad * std::abs(increment.yaw_rad);
   return DiagonalInformation(sigma_m, sigma_rad);
+}
+
+namespace {
+// The median of the values (a copy is partially sorted; deterministic for any order of ties
+// since equal doubles are interchangeable).
+double Median(std::vector<double> values) {
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+}  // namespace
+
+void Slam2d::Calibrate(const Pose2& odometry_increment, const Pose2& scan_increment, const ScanMatchResult& match) {
+  // Only scans that fix all three directions well speak for the odometry: elsewhere the
+  // disagreement is the scan's own error (a corridor, a poor overlap).
+  if (!match.alone_ok || match.degenerate_count > 0 || match.eigenvalues_per_row(0) < params_.calibration_eigen_min ||
+      match.inlier_fraction < params_.calibration_inliers_min) {
+    return;
+  }
+  const double length_m = std::hypot(odometry_increment.x_m, odometry_increment.y_m);
+  if (params_.calibrate_heading_bias && length_m >= params_.calibration_step_m_min) {
+    // The raw odometry's disagreement per metre (the guess had the bias taken out).
+    const double raw_rad = WrapAngle(scan_increment.yaw_rad - odometry_increment.yaw_rad) + stats_.heading_bias_rad_per_m * length_m;
+    const double per_m = raw_rad / length_m;
+    const std::size_t window = static_cast<std::size_t>(params_.calibration_scans);
+    if (heading_bias_rad_per_m_.size() < window) {
+      heading_bias_rad_per_m_.push_back(per_m);
+    } else {
+      heading_bias_rad_per_m_[bias_next_] = per_m;
+    }
+    bias_next_ = (bias_next_ + 1) % window;
+    if (static_cast<std::int64_t>(heading_bias_rad_per_m_.size()) >= params_.calibration_scans_min) {
+      // Taken out only where it stands out of the window's spread: the median's standard
+      // error is 1.25 x 1.48 MAD / sqrt(n); a bias under 3 of those is noise, and removing
+      // noise from every guess only adds it.
+      const double median = Median(heading_bias_rad_per_m_);
+      std::vector<double> deviations;
+      deviations.reserve(heading_bias_rad_per_m_.size());
+      for (double v : heading_bias_rad_per_m_) deviations.push_back(std::abs(v - median));
+      const double standard_error = 1.2533 * 1.4826 * Median(deviations) /
+                                    std::sqrt(static_cast<double>(heading_bias_rad_per_m_.size()));
+      stats_.heading_bias_rad_per_m = std::abs(median) > 3.0 * standard_error ? median : 0.0;
+    }
+  }
+  const Pose2 e = Between(odometry_increment, scan_increment);
+  const double sigma_m = FirmSigmaM(odometry_increment);
+  const double sigma_rad = FirmSigmaRad(odometry_increment);
+  const double heading_z2 = e.yaw_rad * e.yaw_rad / (sigma_rad * sigma_rad);
+  const double translation_z2 = (e.x_m * e.x_m + e.y_m * e.y_m) / (sigma_m * sigma_m);
+  const std::size_t window = static_cast<std::size_t>(params_.calibration_scans);
+  if (heading_z2_.size() < window) {
+    heading_z2_.push_back(heading_z2);
+    translation_z2_.push_back(translation_z2);
+  } else {
+    heading_z2_[calibration_next_] = heading_z2;
+    translation_z2_[calibration_next_] = translation_z2;
+  }
+  calibration_next_ = (calibration_next_ + 1) % window;
+  // Median, not mean: a slip or a wrong match among the window must not decide. For a
+  // Gaussian, the median of z^2 is 0.455 (1 dof) and 1.386 (2 dof) times sigma^2.
+  const double heading_scale = std::sqrt(Median(heading_z2_) / 0.4549);
+  const double translation_scale = std::sqrt(Median(translation_z2_) / 1.3863);
+  stats_.heading_scale = std::clamp(heading_scale, params_.calibration_scale_min, params_.calibration_scale_max);
+  stats_.translation_scale = std::clamp(translation_scale, params_.calibration_scale_min, params_.calibration_scale_max);
 }
 
 Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountPose& T_base_sensor) {
@@ -101,6 +193,9 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
                                                                          : Matrix3::Zero().eval();
     const ScanMatchResult match =
         MatchScansWithPrior(reference_, cloud_base, Between(T_front_key, T_front_guess), prior, params_.matcher);
+    if (params_.odometry_calibration && GuessFromOdometry()) {
+      Calibrate(increment_guess, Between(*T_front_previous_, T_front_key * match.T_ref_scan_alone), match);
+    }
     if (match.ok()) {
       T_front_base = T_front_key * match.T_ref_scan;
       update.matched = true;

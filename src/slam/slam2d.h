@@ -64,6 +64,31 @@ struct Slam2dParams {
   // there, translation only 0.045 m (docs/notes-slam-accuracy.md).
   double odometry_sigma_rad_per_m = 10.0;  // ... plus this per metre of the step
   double odometry_sigma_rad_per_rad = 0.05;  // ... plus 5 % of the step's turn
+  // Odometry calibrated online: how well the odometry agrees with the scan's own answer on
+  // well-constrained scans decides how much its prior weighs. The odometry of the four
+  // benchmark logs differs by an order of magnitude (heading per scan: fr-clinic ~2 mrad,
+  // Intel and fr079 ~20 mrad), so one fixed noise model cannot fit them all.
+  // Off by default: measured (docs/notes-slam-accuracy.md, session 4) it gave Intel 0.043 m
+  // (0.048 off) but fr079 0.111 (0.071 off), mit-csail and fr-clinic unchanged, and on the
+  // synthetic ring 13 cm instead of 5.
+  bool odometry_calibration = false;
+  std::int64_t calibration_scans = 100;      // window of well-constrained scans compared
+  std::int64_t calibration_scans_min = 25;   // fewer: the loose model above is used
+  double calibration_eigen_min = 0.05;       // weakest per-row eigenvalue of a usable scan
+  double calibration_inliers_min = 0.8;      // inlier fraction of a usable scan
+  double calibrated_sigma_rad_per_m = 0.02;  // firm heading model the scale multiplies
+  // Not below 1 by default: fr-clinic's odometry errs ~1.5 mrad a 0.3 m step, a quarter of
+  // the firm model, and a floor of 0.2 gave fr-clinic 1.06 m (2.08 at 1), but mit-csail
+  // 0.064 (0.038) and on the synthetic ring a prior firmer than the exact scans broke the
+  // trajectory bound (0.26 m): the scan's weight against the prior (prior_row_sigma_m) is a
+  // fudge, so a prior firmer than the firm model is not to be trusted.
+  double calibration_scale_min = 1.0;        // smallest sigma multiple
+  double calibration_scale_max = 500.0;      // largest sigma multiple (500 x 0.02 = 10 rad/m)
+  // Odometry's heading bias (unequal wheels: a turn per metre driven, Borenstein's UMBmark)
+  // is estimated too, as the median disagreement per metre of the window's moving scans, and
+  // taken out of the guess: a bias is not noise, and a firm prior would pass it on.
+  bool calibrate_heading_bias = true;
+  double calibration_step_m_min = 0.02;      // a moving scan, for the bias per metre
   ScanMatchParams matcher;                 // scan-to-recent-scans matching
   LoopClosureParams loop_closure;
   OptimizerParams optimizer;
@@ -89,6 +114,16 @@ struct Slam2dParams {
     v.Field("odometry_sigma_rad", odometry_sigma_rad, "rad", "odometry increment yaw sigma, constant part");
     v.Field("odometry_sigma_rad_per_m", odometry_sigma_rad_per_m, "rad/m", "odometry yaw sigma per metre of step");
     v.Field("odometry_sigma_rad_per_rad", odometry_sigma_rad_per_rad, "rad/rad", "odometry yaw sigma per radian of turn");
+    v.Field("odometry_calibration", odometry_calibration, "", "scale the odometry prior by its agreement with good scans");
+    v.Field("calibration_scans", calibration_scans, "", "well-constrained scans in the calibration window");
+    v.Field("calibration_scans_min", calibration_scans_min, "", "scans needed before the calibration is used");
+    v.Field("calibration_eigen_min", calibration_eigen_min, "", "weakest per-row eigenvalue of a calibration scan");
+    v.Field("calibration_inliers_min", calibration_inliers_min, "", "inlier fraction of a calibration scan");
+    v.Field("calibrated_sigma_rad_per_m", calibrated_sigma_rad_per_m, "rad/m", "heading sigma per metre that the calibrated scale multiplies");
+    v.Field("calibration_scale_min", calibration_scale_min, "", "smallest multiple of the firm odometry sigmas");
+    v.Field("calibration_scale_max", calibration_scale_max, "", "largest multiple of the firm odometry sigmas");
+    v.Field("calibrate_heading_bias", calibrate_heading_bias, "", "estimate odometry's heading bias per metre and remove it");
+    v.Field("calibration_step_m_min", calibration_step_m_min, "m", "shortest step used for the heading bias");
     v.Group("matcher", matcher, "scan-to-recent-scans matcher (slam/scan_matcher.h)");
     v.Group("loop_closure", loop_closure, "loop closure between local maps (slam/loop_closure.h)");
     v.Group("optimizer", optimizer, "pose graph optimiser (slam/pose_graph_optimizer.h)");
@@ -126,6 +161,9 @@ struct Slam2dStats {
   std::int64_t loop_candidates = 0;
   std::int64_t loop_closures = 0;
   std::int64_t optimizations = 0;
+  double heading_scale = 0.0;      // latest calibrated heading sigma multiple (0: not yet)
+  double heading_bias_rad_per_m = 0.0;  // latest odometry heading bias (subtracted from the guess)
+  double translation_scale = 0.0;  // latest calibrated translation sigma multiple
 };
 
 class Slam2d {
@@ -165,6 +203,9 @@ class Slam2d {
   Pose2 GuessIncrement() const;
   bool GuessFromOdometry() const { return odom_latest_ && odom_at_previous_scan_; }
   Matrix3 OdometryInformation(const Pose2& increment) const;
+  void Calibrate(const Pose2& odometry_increment, const Pose2& scan_increment, const ScanMatchResult& match);
+  double FirmSigmaM(const Pose2& increment) const;
+  double FirmSigmaRad(const Pose2& increment) const;
   void RebuildReference();
   bool IsKeyScan(const Pose2& T_front_base) const;
   void AddKeyScan(const Pose2& T_front_base, const PointCloud2& cloud_base);
@@ -191,6 +232,14 @@ class Slam2d {
   std::vector<ScanRecord> scans_;
   std::vector<LoopClosureEvent> loop_events_;
   Slam2dStats stats_;
+  // Calibration (odometry_calibration): squared normalised disagreements of odometry with
+  // the scan's own answer, per axis group, over the last calibration_scans usable scans
+  // (ring buffers, oldest overwritten).
+  std::vector<double> heading_z2_;
+  std::vector<double> translation_z2_;
+  std::vector<double> heading_bias_rad_per_m_;  // disagreement per metre of moving scans
+  std::size_t bias_next_ = 0;
+  std::size_t calibration_next_ = 0;
 };
 
 }  // namespace adit::slam

@@ -72,19 +72,23 @@ struct Run {
   std::int64_t graph_vertices = 0;
 };
 
-Run RunRing(bool use_odometry, bool loop_closure) {
+// heading_noise_rad: odometry's heading also errs by up to this much per step (a
+// deterministic hash in [-1, 1) times it), on top of the drift.
+Run RunRing(bool use_odometry, bool loop_closure, double heading_noise_rad = 0.0, bool calibration = false) {
   const World world = RingWorld();
   const std::vector<Pose2> path = TruePath();
   Slam2dParams params;
   params.use_odometry = use_odometry;
   params.loop_closure.enabled = loop_closure;
+  params.odometry_calibration = calibration;
   Slam2d slam(params);
   Pose2 odometry;  // drifting: 3 % long, 0.03 rad/m of extra turn
   for (std::size_t i = 0; i < path.size(); ++i) {
     const TimeUs time_us = 1'000'000 + static_cast<TimeUs>(i) * 200'000;  // 5 Hz, 0.5 m/s
     if (i > 0) {
       const Pose2 step = Between(path[i - 1], path[i]);
-      odometry = odometry * Pose2{1.03 * step.x_m, 1.03 * step.y_m, step.yaw_rad + 0.003};
+      const double heading_noise = heading_noise_rad * static_cast<double>(Noise(static_cast<int>(i), 1000)) / 0.01;
+      odometry = odometry * Pose2{1.03 * step.x_m, 1.03 * step.y_m, step.yaw_rad + 0.003 + heading_noise};
     }
     slam.AddOdometry(time_us, Odometry{1, odometry.x_m, odometry.y_m, odometry.yaw_rad});
     LaserScan scan = CastScan(world, path[i]);
@@ -130,11 +134,32 @@ TEST_CASE("slam2d: one pose per scan, at its own time; local maps every 5 m") {
 }
 
 TEST_CASE("slam2d: trajectory recovered with odometry, far better than the odometry") {
-  // Odometry alone ends metres off (0.03 rad/m over 65 m); measured here: 5 cm, 0.005 rad.
+  // Odometry alone ends metres off (0.03 rad/m over 65 m); measured here: 5 cm, 0.005 rad
+  // (13 cm, 0.013 rad with odometry_calibration on: its firm prior passes on some of the
+  // bias left after calibration).
   const Errors errors = ErrorsOf(RunRing(true, false).trajectory);
   INFO("max " << errors.position_m_max << " m, yaw " << errors.yaw_rad_max << " rad");
   CHECK(errors.position_m_max < 0.2);
   CHECK(errors.yaw_rad_max < 0.02);
+}
+
+TEST_CASE("slam2d: odometry_calibration: bias removed, firm for a good heading, loose for a noisy one") {
+  // The ring's odometry turns 0.03 rad/m too far: the calibration finds that bias (measured
+  // -0.029 rad/m) and the heading scale stays at its floor of 1. With +-0.03 rad of noise per
+  // 0.1 m step on top the scale must grow (measured 4.0) and the trajectory still hold
+  // (measured 0.18 m, 0.040 rad; 0.20 m, 0.039 rad with the calibration off).
+  const Run good = RunRing(true, false, 0.0, true);
+  const Run noisy = RunRing(true, false, 0.03, true);
+  INFO("heading scale: good " << good.stats.heading_scale << ", noisy " << noisy.stats.heading_scale
+                              << "; bias " << good.stats.heading_bias_rad_per_m << " rad/m");
+  CHECK(std::abs(good.stats.heading_bias_rad_per_m + 0.03) < 0.005);
+  CHECK(good.stats.heading_scale >= 1.0);  // the floor, calibration_scale_min
+  CHECK(good.stats.heading_scale < 2.0);
+  CHECK(noisy.stats.heading_scale > 3.0);
+  const Errors errors = ErrorsOf(noisy.trajectory);
+  INFO("noisy heading: max " << errors.position_m_max << " m, yaw " << errors.yaw_rad_max << " rad");
+  CHECK(errors.position_m_max < 0.5);
+  CHECK(errors.yaw_rad_max < 0.05);
 }
 
 TEST_CASE("slam2d: trajectory recovered without odometry (constant-velocity guess)") {
