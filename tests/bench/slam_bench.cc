@@ -8,10 +8,10 @@
 // cost tolerance of 1e-12 and at most 100 iterations. Ceres: SPARSE_NORMAL_CHOLESKY over
 // SuiteSparse, automatic derivatives, one thread; only ceres::Solve is timed (problem
 // construction is not), which favours Ceres. adit's time is the whole OptimizePoseGraph.
-// On a shared machine interleave the repetitions, so a change of load hits both solvers:
-//   cmake --build BUILD --target slam_bench && taskset -c 1 BUILD/tests/slam_bench \
-//     --benchmark_min_time=1 --benchmark_repetitions=7 --benchmark_enable_random_interleaving=true \
-//     --benchmark_report_aggregates_only=true      # compare the CPU-time medians
+// On a shared machine interleave the repetitions, so a change of load hits both solvers
+// (one command; compare the CPU-time medians):
+//   taskset -c 1 BUILD/tests/slam_bench --benchmark_min_time=1 --benchmark_repetitions=7
+//     --benchmark_enable_random_interleaving=true --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 #include <ceres/ceres.h>
 
