@@ -36,7 +36,9 @@ run_case() {  # run_case NAME INPUT OUTDIR
 
 first_difference() {  # first_difference EXPECTED ACTUAL
   local line
-  line=$(cmp "$1" "$2" 2>/dev/null | sed -nE 's/.* line ([0-9]+)$/\1/p')
+  # cmp exits 1 on a difference: under pipefail and -e that would end the harness at the
+  # first mismatch, before the other cases are compared and counted.
+  line=$(cmp "$1" "$2" 2>/dev/null | sed -nE 's/.* line ([0-9]+)$/\1/p' || true)
   [ -n "$line" ] || line=1
   echo "   first difference at line $line of $1:"
   local from=$((line > 2 ? line - 2 : 1))

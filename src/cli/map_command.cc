@@ -336,7 +336,7 @@ Status WriteVolumetric(const LoadedLog& log, const std::vector<StampedPose>& tra
   }
   std::printf("adit map: 3-D: %lld scans, %lld sections, %zu mesh faces, void volume %.1f m^3\n",
               static_cast<long long>(map.stats().scans), static_cast<long long>(map.stats().sections),
-              map.mesh().faces.size(), p.volume.volume_m3);
+              map.mesh().faces.size(), p.void_volume_m3);
   return std::nullopt;
 }
 #endif
