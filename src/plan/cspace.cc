@@ -37,29 +37,37 @@ void AddRuns(const std::vector<KernelRun>& runs, const std::vector<std::uint32_t
   }
 }
 
-// Step 5 for one layer: two raster passes of the (3, 4) chamfer. Outside the map is collision,
-// so a cell on the border is at most 3 from it.
+// Step 5 for one layer: two raster passes of the (3, 4) chamfer. Outside the map is collision
+// (distance 0), so a cell on the border is at most 3 from it. The passes read the row before
+// (after) through a pointer; only the first and last column and the first and last row look
+// outside, and they see 0 there.
 void ChamferClearance(const std::uint32_t* cost, int width, int height, std::uint8_t* clearance) {
-  auto at = [&](int x, int y) -> int {
-    if (x < 0 || y < 0 || x >= width || y >= height) return 0;
-    return clearance[static_cast<std::size_t>(y) * width + x];
-  };
-  auto relax = [&](int x, int y, int best) {
-    std::uint8_t& c = clearance[static_cast<std::size_t>(y) * width + x];
-    c = static_cast<std::uint8_t>(std::min<int>(c, std::min<int>(best, kClearanceMax)));
-  };
-  for (std::size_t i = 0; i < static_cast<std::size_t>(width) * height; ++i) {
-    clearance[i] = cost[i] == kInfinite ? 0 : kClearanceMax;
-  }
-  for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) {
-      relax(x, y, std::min({at(x - 1, y) + 3, at(x, y - 1) + 3, at(x - 1, y - 1) + 4, at(x + 1, y - 1) + 4}));
+  const std::size_t cells = static_cast<std::size_t>(width) * height;
+  for (std::size_t i = 0; i < cells; ++i) clearance[i] = cost[i] == kInfinite ? 0 : kClearanceMax;
+  auto pass = [&](int y, int dir, const std::uint8_t* near) {  // near: the row already done, or null
+    std::uint8_t* row = clearance + static_cast<std::size_t>(y) * width;
+    const int x_first = dir > 0 ? 0 : width - 1, x_end = dir > 0 ? width : -1;
+    int previous = 0;  // the cell before in this row (outside: 0)
+    for (int x = x_first; x != x_end; x += dir) {
+      int best = row[x];
+      if (best != 0) {
+        best = std::min(best, previous + 3);
+        if (near == nullptr) {
+          best = std::min(best, 3);
+        } else {
+          const int back = x - dir, ahead = x + dir;
+          best = std::min(best, near[x] + 3);
+          best = std::min(best, (back >= 0 && back < width ? near[back] : 0) + 4);
+          best = std::min(best, (ahead >= 0 && ahead < width ? near[ahead] : 0) + 4);
+        }
+        row[x] = static_cast<std::uint8_t>(best);
+      }
+      previous = row[x];
     }
-  }
+  };
+  for (int y = 0; y < height; ++y) pass(y, +1, y > 0 ? clearance + static_cast<std::size_t>(y - 1) * width : nullptr);
   for (int y = height - 1; y >= 0; --y) {
-    for (int x = width - 1; x >= 0; --x) {
-      relax(x, y, std::min({at(x + 1, y) + 3, at(x, y + 1) + 3, at(x + 1, y + 1) + 4, at(x - 1, y + 1) + 4}));
-    }
+    pass(y, -1, y + 1 < height ? clearance + static_cast<std::size_t>(y + 1) * width : nullptr);
   }
 }
 
