@@ -274,20 +274,20 @@ double RetraceOffset(const WallCentring& now, double recorded_offset_m, const Ve
 // turned back: across the drift left and right swap, so the offset changes sign; the walls'
 // direction, a line's, is the same.
 std::optional<WallCentring> Core::RetractWallCentring() const {
-  if (!last_rear_scan_) {
-    return MeasureWallCentring(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring, corridor_width_m_);
+  if (last_rear_scan_) {
+    MountPose T_travel_rear = T_base_rear_;
+    T_travel_rear.x_m = -T_base_rear_.x_m;
+    T_travel_rear.y_m = -T_base_rear_.y_m;
+    T_travel_rear.yaw_rad = T_base_rear_.yaw_rad - M_PI;
+    std::optional<WallCentring> behind =
+        MeasureWallCentring(*last_rear_scan_, T_travel_rear, params_.wall_centring, corridor_width_m_);
+    if (behind) {
+      behind->offset_m = -behind->offset_m;
+      return behind;
+    }
   }
-  MountPose T_travel_rear = T_base_rear_;
-  T_travel_rear.x_m = -T_base_rear_.x_m;
-  T_travel_rear.y_m = -T_base_rear_.y_m;
-  T_travel_rear.yaw_rad = T_base_rear_.yaw_rad - M_PI;
-  std::optional<WallCentring> centring =
-      MeasureWallCentring(*last_rear_scan_, T_travel_rear, params_.wall_centring, corridor_width_m_);
-  if (!centring) {  // nothing line-like behind (a mouth, a face): the walls beside the front
-    return MeasureWallCentring(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring, corridor_width_m_);
-  }
-  centring->offset_m = -centring->offset_m;
-  return centring;
+  // No rear laser, or nothing line-like behind (a mouth, a face): the walls beside the front.
+  return MeasureWallCentring(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring, corridor_width_m_);
 }
 
 Command Core::Behave(MissionState state) {
