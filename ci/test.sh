@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The README's test command (and all that .ci/run does): installs what is missing, then
-#  1. builds with g++ (Release), clang++ (Release) and g++ (Debug), and runs every test
+#  1. builds with g++ (Release), clang++ (Release) and g++ (Debug, -Og), and runs every test
 #     in each; the golden tests of all three compare against the same files in golden/,
 #     so a pass means all three builds write the same bytes (docs/determinism.md);
 #  2. builds the libFuzzer targets with clang++ and runs each for ADIT_FUZZ_SECONDS
@@ -41,7 +41,10 @@ echo "== build clang-release"
 CXX=clang++ bash ci/build.sh clang-release -DCMAKE_BUILD_TYPE=Release -DADIT_BENCH=OFF
 run_ctest clang-release
 echo "== build gcc-debug"
-CXX=g++ bash ci/build.sh gcc-debug -DCMAKE_BUILD_TYPE=Debug -DADIT_BENCH=OFF
+# Debug at -Og, not CMake's default -O0: asserts and debug info stay, the code generation still
+# differs from the Release builds (what the golden comparison is for), and the Eigen-heavy tests
+# run 5-10x faster (one vertical-SLAM test took 980 s at -O0, which CI's 90 minutes cannot afford).
+CXX=g++ bash ci/build.sh gcc-debug -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-Og -g" -DADIT_BENCH=OFF
 run_ctest gcc-debug
 
 echo "== fuzz"
