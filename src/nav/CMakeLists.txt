@@ -3,6 +3,7 @@
 # PD path follower (docs/navigation.md, "In the loop").
 add_library(adit_nav STATIC
   corridor_direction.cc
+  cheapest_lane.cc
   navigator.cc
   path_follower.cc
   path_smoothing.cc

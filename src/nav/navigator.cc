@@ -124,6 +124,7 @@ bool NavigatorParams::IsValid(std::string* why) const {
   if (!(smooth_half_window >= 0 && smooth_half_window <= 10)) return fail("smooth_half_window must be in [0, 10]");
   if (!(length_margin_m >= 0.0 && length_margin_m <= 5.0)) return fail("length_margin_m must be in [0, 5]");
   if (!(first_sweep_blind_m >= 0.0 && std::isfinite(first_sweep_blind_m))) return fail("first_sweep_blind_m must be >= 0");
+  if (!lane.IsValid(&sub)) return fail("lane: " + sub);
   if (!terrain.IsValid(&sub)) return fail("terrain: " + sub);
   if (!footprint.IsValid(&sub)) return fail("footprint: " + sub);
   if (!astar.IsValid(&sub)) return fail("astar: " + sub);
@@ -259,6 +260,8 @@ NavPlan PlanWithMargin(const PlanRequest& request, const NavigatorParams& params
   }
   Outcome<plan::CSpace> cspace = plan::BuildCSpace(terrain::CostGrid(map.value()), params.footprint, vehicle);
   if (!cspace.ok()) return Fail(plan, "C-space: " + cspace.error().message);
+  plan.goal = CheapestLane(cspace.value(), params.astar, plan.goal, Point2{pose.x_m, pose.y_m}, request.corridor_yaw_rad,
+                           params.lane);
   const plan::PlanResult result = plan::PlanPath(cspace.value(), pose, plan.goal, params.astar, workspace, request.corridor_yaw_rad);
   plan.expansions = result.expansions;
   plan.searches = result.searches;

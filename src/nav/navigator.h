@@ -16,6 +16,9 @@
 //   3. The goal is moved across the corridor to the middle of the traversable span through
 //      it (centre_goal): the corridor line follows the vehicle's own positions, so without
 //      this an offset never shrinks and odometry drift walks the vehicle into a wall.
+//      Then, on the C-space, to the middle of the cheapest lanes across the corridor
+//      (nav/cheapest_lane.h): A* reaches the goal disc, it does not choose where across the
+//      drift to drive (between the rails of `rails`, the middle is the worst lane).
 //      The footprint planned with is the vehicle's, length_margin_m longer at each end: the
 //      vehicle stops that far short of what blocks it. If the start itself is in collision
 //      with that footprint (tracking error, a turn near a corner) the plan is made again with
@@ -43,6 +46,7 @@
 
 #include "base/pose2.h"
 #include "base/vehicle.h"
+#include "nav/cheapest_lane.h"
 #include "nav/corridor_direction.h"
 #include "nav/path_follower.h"
 #include "plan/astar.h"
@@ -70,6 +74,7 @@ struct NavigatorParams {
   double length_margin_m = 1.0;      // planned footprint = vehicle + this at each end: a stand-off
                                      // from what blocks the way (no lateral margin: a 1.5 m
                                      // passage leaves a 1.2 m vehicle 0.15 m a side)
+  LaneParams lane;                   // step 3: the goal moves to the cheapest lane across (nav/cheapest_lane.h)
   terrain::TerrainParams terrain;    // origin_*: overwritten, the map is centred on the vehicle
   plan::FootprintParams footprint;
   plan::AStarParams astar = ExploreAStarParams();
@@ -86,6 +91,7 @@ struct NavigatorParams {
     v.Field("smooth_half_window", smooth_half_window, "", "the path is smoothed over +-this many points before it is followed (0: off)");
     v.Field("length_margin_m", length_margin_m, "m", "the planned footprint is this much longer at each end: stand-off from obstacles");
     v.Field("first_sweep_blind_m", first_sweep_blind_m, "m", "first sweep only: unseen floor this far ahead of the bumper is taken as clear");
+    v.Group("lane", lane, "the goal's lane across the corridor, chosen by the C-space's price");
     v.Group("terrain", terrain, "2.5-D terrain map of a sweep (origin is set per plan)");
     v.Group("footprint", footprint, "oriented footprint kernels of the C-space");
     v.Group("astar", astar, "A* over the C-space, with the growing goal region");
