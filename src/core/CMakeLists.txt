@@ -1,5 +1,6 @@
 add_library(adit_core STATIC
   core.cc
+  command_odometry.cc
   core_params.cc
   odometry_tracker.cc
 )

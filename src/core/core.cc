@@ -1,5 +1,7 @@
 #include "core/core.h"
 
+#include <algorithm>
+
 #include <cmath>
 #include <limits>
 #include <variant>
@@ -40,6 +42,9 @@ Core::Core(const CoreParams& params, const SensorTable& sensors) : params_(param
   }
   if (nav_available_) astar_workspace_ = std::make_unique<plan::AStarWorkspace>();
   if (params_.slam_enabled) slam_ = std::make_unique<slam::Slam2d>(params_.slam);
+  const bool has_odometry = std::any_of(sensors_.sensors.begin(), sensors_.sensors.end(),
+                                        [](const SensorInfo& s) { return s.kind == SensorKind::kOdometry; });
+  if (params_.command_odometry && !has_odometry) command_odometry_.emplace(params_.vehicle);
 }
 
 // Odometry when there is any; otherwise SLAM's estimate (a log without wheel odometry).
@@ -66,6 +71,11 @@ StepOutput Core::Step(const Frame& frame) {
   } else {
     Route(frame, &obs, &out);  // 2.
   }
+  if (command_odometry_) {
+    const Odometry odom = command_odometry_->Advance(now_us_);
+    odometry_.Add(odom);
+    if (slam_) slam_->AddOdometry(now_us_, odom);
+  }
   obs.odometer_m = odometry_.odometer_m();
   obs.pose = CurrentPose();
   obs.route_start_reached = route_start_reached_;
@@ -85,6 +95,7 @@ StepOutput Core::Step(const Frame& frame) {
   Command command = Limit(Behave(out.state), &out);
   command.tilt_scan_request = decision.tilt_scan_request;
   out.command = command;
+  if (command_odometry_) command_odometry_->Command(now_us_, command);
 
   // 6. Heartbeat.
   if (decision.heartbeat_due) {

@@ -4,7 +4,9 @@
 //
 // One step (Core::Step), in this order:
 //   1. validate the frame (io/frame_validate.h); a bad frame is dropped with an event;
-//   2. route it by sensor: odometry -> pose and odometer; horizontal laser -> latest scan;
+//   2. route it by sensor: odometry -> pose and odometer (with command_odometry and no
+//      odometry sensor, the motion of the core's own commands instead, every step);
+//      horizontal laser -> latest scan;
 //      tilt laser, gas, operator -> the supervisor's observation;
 //   3. the mission supervisor decides the state (mission/supervisor.h);
 //   4. the state's behaviour proposes a command: explore -> the planned path (PD follower)
@@ -34,6 +36,7 @@
 #include "control/command_limits.h"
 #include "control/route_follower.h"
 #include "control/wall_centring.h"
+#include "core/command_odometry.h"
 #include "core/core_params.h"
 #include "core/odometry_tracker.h"
 #include "mission/supervisor.h"
@@ -78,6 +81,7 @@ class Core {
 
   SupervisorState supervisor_;
   OdometryTracker odometry_;
+  std::optional<CommandOdometry> command_odometry_;  // params.command_odometry and no odometry sensor
   RouteRecorder route_;
   SpeedRamp ramp_;
   std::unique_ptr<slam::Slam2d> slam_;  // only with params.slam_enabled

@@ -31,10 +31,14 @@ struct CoreParams {
   // (docs/slam2d.md). On, the pose estimate and loop closures go into the trace.
   bool slam_enabled = false;
   slam::Slam2dParams slam;
+  // With no odometry sensor in the table, integrate the core's own commands as odometry
+  // (core/command_odometry.h). Off by default: on a replayed log the commands move nothing.
+  bool command_odometry = false;
 
   template <class V>
   void VisitFields(V& v) {
     v.Field("slam_enabled", slam_enabled, "", "run 2-D SLAM on the horizontal laser; poses and loop closures go into the trace");
+    v.Field("command_odometry", command_odometry, "", "no odometry sensor: integrate the core's own commands as odometry (closed loop only)");
     v.Group("vehicle", vehicle, "the vehicle's shape and limits (Groundhog defaults)");
     v.Group("supervisor", supervisor, "mission supervisor: gas, watchdogs, budget, scans (docs/state-chart.md)");
     v.Group("reflex", reflex, "safety reflex: the stopping envelope's margins");
