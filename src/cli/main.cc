@@ -1,10 +1,18 @@
 // The `adit` command line. Subcommands live in their own files (commands.h); this file
 // only declares them to CLI11 so `--help` lists everything with its defaults.
+#include <malloc.h>
+
 #include <CLI/CLI.hpp>
 
 #include "cli/commands.h"
 
 int main(int argc, char** argv) {
+  // Every plan cycle allocates ~8 MB of fresh grids (terrain map, C-space layers). With
+  // glibc's default thresholds they are mmap'd and returned to the OS each cycle, and a
+  // quarter of the cycle went to page faults and zeroing (docs/notes-plan-speed.md). Keep
+  // such blocks in the heap instead; no output changes, only where memory comes from.
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   using namespace adit::cli;
   CLI::App app{"adit: autonomy and mapping core for robots that explore and map underground mines"};
   app.require_subcommand(1);
