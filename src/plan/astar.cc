@@ -8,6 +8,19 @@ namespace adit::plan {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+constexpr double kInfiniteCost = std::numeric_limits<double>::infinity();
+// Relative and absolute: far above the round-off of sums of a few hundred moves, far below
+// any difference between two paths' costs that matters.
+constexpr double kHeuristicMargin = 1e-9;
+
+// Step 2's factor of a state with C-space cost `cost` and clearance `clearance` (thirds of a
+// cell): a move's cost is its length times this. MoveCost and the heuristic (CostToGo) share
+// it, so the heuristic's factors are never above a move's, not even by round-off.
+double CostFactor(std::uint32_t cost, std::uint8_t clearance, const CSpace& cs, const AStarParams& params) {
+  const double c = static_cast<double>(cost) / cs.cost_norm;
+  const double near = std::max(0.0, 1.0 - clearance * (cs.cell_m / 3.0) / params.clearance_m);
+  return 1.0 + params.cost_weight * c + params.clearance_weight * near;
+}
 
 // Step 4: true when a comes after b, so the heap's top is the smallest (f, h, index). A type,
 // not a function pointer, so that the heap operations inline it.
@@ -30,6 +43,7 @@ struct Search {
 struct Lattice {
   const CSpace* cspace = nullptr;
   std::vector<std::vector<LatticeMove>> moves;  // per heading
+  std::vector<LatticeMove> offsets;             // every heading's (dx, dy) once, sorted
 
   // (y, x, heading) order: a move changes x and y by a few cells and the heading by one, so
   // the states it touches lie close together in memory.
@@ -67,6 +81,61 @@ void NewSearch(std::size_t states, AStarWorkspace* ws) {
   ws->open.clear();
 }
 
+// Step 3's relaxed cost-to-go per cell, by a Dijkstra backward from the goal disc over the
+// lattice's offsets (all headings' moves, projected onto the plane). Entering cell c costs a
+// move's length times c's smallest cost factor over all headings (CostFactor), and c can be
+// entered when any heading there is free. Each lattice move projects onto one of these edges
+// with a cost no larger than its own, so the result is admissible and consistent, and
+// infinite where no state of the cell can reach the goal. Computed once per search: it only
+// depends on the goal region, the C-space and the params.
+void CostToGo(const CSpace& cs, const std::vector<LatticeMove>& offsets, double radius_m, const AStarParams& params,
+              AStarWorkspace* ws) {
+  const std::size_t cells = static_cast<std::size_t>(cs.width) * cs.height;
+  std::vector<double>& cost_to_go = ws->cost_to_go;
+  cost_to_go.assign(cells, kInfiniteCost);
+  std::vector<AStarWorkspace::CellEntry>& heap = ws->cell_open;
+  heap.clear();
+  auto after = [](const AStarWorkspace::CellEntry& a, const AStarWorkspace::CellEntry& b) {
+    if (a.cost != b.cost) return a.cost > b.cost;
+    return a.cell > b.cell;
+  };
+  for (std::size_t c = 0; c < cells; ++c) {
+    if (ws->goal_distance_m[c] <= radius_m) {
+      cost_to_go[c] = 0.0;
+      heap.push_back({0.0, static_cast<std::uint32_t>(c)});
+    }
+  }
+  std::make_heap(heap.begin(), heap.end(), after);
+  const std::size_t layer_cells = cells;
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), after);
+    const AStarWorkspace::CellEntry top = heap.back();
+    heap.pop_back();
+    if (top.cost > cost_to_go[top.cell]) continue;  // stale
+    // The smallest factor of the cell over its layers (heading k and k + K/2 share one).
+    double factor = kInfiniteCost;
+    for (std::int64_t layer = 0; layer < cs.layers(); ++layer) {
+      const std::size_t i = static_cast<std::size_t>(layer) * layer_cells + top.cell;
+      if (cs.cost[i] == kInfinite) continue;
+      factor = std::min(factor, CostFactor(cs.cost[i], cs.clearance[i], cs, params));
+    }
+    if (factor == kInfiniteCost) continue;  // no state of this cell can be entered
+    const int x = static_cast<int>(top.cell % static_cast<std::uint32_t>(cs.width));
+    const int y = static_cast<int>(top.cell / static_cast<std::uint32_t>(cs.width));
+    for (const LatticeMove& offset : offsets) {
+      const int px = x - offset.dx, py = y - offset.dy;  // the move's start cell
+      if (!cs.Contains(px, py)) continue;
+      const std::size_t p = static_cast<std::size_t>(py) * cs.width + px;
+      const double candidate = top.cost + offset.length_m * factor;
+      if (candidate < cost_to_go[p]) {
+        cost_to_go[p] = candidate;
+        heap.push_back({candidate, static_cast<std::uint32_t>(p)});
+        std::push_heap(heap.begin(), heap.end(), after);
+      }
+    }
+  }
+}
+
 // Steps 2-4: one A* search to the disc of radius_m around goal.
 Search RunSearch(const Lattice& lattice, std::uint32_t start, const Point2& goal, double radius_m,
                  const std::vector<bool>& goal_heading, const AStarParams& params, AStarWorkspace* ws) {
@@ -75,13 +144,20 @@ Search RunSearch(const Lattice& lattice, std::uint32_t start, const Point2& goal
   const std::uint32_t seen = 2 * ws->generation;
   const std::uint32_t closed = seen + 1;
   std::vector<AStarWorkspace::Slot>& slots = ws->slots;
-  // Distances to the goal per cell, once per search: the heuristic and the goal test read them.
+  // Distances to the goal per cell, once per search: the goal test reads them.
   ws->goal_distance_m.resize(static_cast<std::size_t>(cs.width) * cs.height);
   for (int y = 0; y < cs.height; ++y) {
     for (int x = 0; x < cs.width; ++x) ws->goal_distance_m[static_cast<std::size_t>(y) * cs.width + x] = lattice.DistanceToGoal(x, y, goal);
   }
+  CostToGo(cs, lattice.offsets, radius_m, params, ws);
   auto distance = [&](int x, int y) { return ws->goal_distance_m[static_cast<std::size_t>(y) * cs.width + x]; };
-  auto heuristic = [&](int x, int y) { return std::max(0.0, distance(x, y) - radius_m); };
+  // Step 3's heuristic, a hair below the relaxed cost-to-go so that round-off in its sums
+  // (added in another order than g's) can never make it overestimate.
+  auto heuristic = [&](int x, int y) {
+    const double to_go = ws->cost_to_go[static_cast<std::size_t>(y) * cs.width + x];
+    return std::max(0.0, to_go * (1.0 - kHeuristicMargin) - kHeuristicMargin);
+  };
+  auto reachable = [&](int x, int y) { return ws->cost_to_go[static_cast<std::size_t>(y) * cs.width + x] != kInfiniteCost; };
   auto push = [&](const OpenEntry& entry) {
     ws->open.push_back(entry);
     std::push_heap(ws->open.begin(), ws->open.end(), After{});
@@ -89,9 +165,10 @@ Search RunSearch(const Lattice& lattice, std::uint32_t start, const Point2& goal
   int ix = 0, iy = 0;
   std::int64_t k = 0;
   lattice.Decode(start, &ix, &iy, &k);
+  Search search;
+  if (!reachable(ix, iy)) return search;  // not even the relaxation reaches the goal
   slots[start] = {0.0, start, seen};
   push({heuristic(ix, iy), heuristic(ix, iy), start});
-  Search search;
   while (!ws->open.empty()) {
     std::pop_heap(ws->open.begin(), ws->open.end(), After{});
     const OpenEntry top = ws->open.back();
@@ -116,6 +193,7 @@ Search RunSearch(const Lattice& lattice, std::uint32_t start, const Point2& goal
       const std::int64_t nk = (k + move.dk + cs.headings) % cs.headings;
       if (!cs.Contains(nx, ny)) continue;
       if (cs.At(nk, nx, ny) == kInfinite) continue;
+      if (!reachable(nx, ny)) continue;  // no path to the goal from there
       const std::uint32_t next = lattice.Index(nx, ny, nk);
       AStarWorkspace::Slot& slot = slots[next];
       if (slot.stamp == closed) continue;
@@ -154,9 +232,8 @@ PlanResult Fail(PlanResult result, PlanFailure failure, const std::string& why) 
 
 double MoveCost(const CSpace& cs, const AStarParams& params, const LatticeMove& move, std::int64_t heading, int ix,
                 int iy) {
-  const double cost = static_cast<double>(cs.At(heading, ix, iy)) / cs.cost_norm;
-  const double near = std::max(0.0, 1.0 - cs.ClearanceM(heading, ix, iy) / params.clearance_m);
-  return move.length_m * (1.0 + params.cost_weight * cost + params.clearance_weight * near);
+  const std::size_t i = (static_cast<std::size_t>(heading % cs.layers()) * cs.height + iy) * cs.width + ix;
+  return move.length_m * CostFactor(cs.cost[i], cs.clearance[i], cs, params);
 }
 
 bool AStarParams::IsValid(std::string* why) const {
@@ -228,7 +305,14 @@ PlanResult PlanPath(const CSpace& cspace, const Pose2& T_map_start, const Point2
   lattice.cspace = &cspace;
   for (std::int64_t k = 0; k < cspace.headings; ++k) {
     lattice.moves.push_back(LatticeMoves(k, cspace.headings, params.step_m, cspace.cell_m));
+    for (const LatticeMove& move : lattice.moves.back()) lattice.offsets.push_back({move.dx, move.dy, 0, move.length_m});
   }
+  std::sort(lattice.offsets.begin(), lattice.offsets.end(), [](const LatticeMove& a, const LatticeMove& b) {
+    return a.dy != b.dy ? a.dy < b.dy : a.dx < b.dx;
+  });
+  lattice.offsets.erase(std::unique(lattice.offsets.begin(), lattice.offsets.end(),
+                                    [](const LatticeMove& a, const LatticeMove& b) { return a.dx == b.dx && a.dy == b.dy; }),
+                        lattice.offsets.end());
   const int sx = static_cast<int>(std::floor((T_map_start.x_m - cspace.origin_x_m) / cspace.cell_m));
   const int sy = static_cast<int>(std::floor((T_map_start.y_m - cspace.origin_y_m) / cspace.cell_m));
   if (!std::isfinite(T_map_start.x_m) || !std::isfinite(T_map_start.y_m) || !cspace.Contains(sx, sy)) {

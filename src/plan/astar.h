@@ -17,9 +17,15 @@
 //      within goal_heading_tolerance_rad of the goal yaw (pi, the default: any heading;
 //      explore asks for the corridor's direction, so a plan cannot end by turning the
 //      vehicle sideways just to fit its centre into the goal disc before an obstacle).
-//      Heuristic h = max(0, |centre - goal| - goal_radius_m): admissible and consistent,
-//      since every move costs at least its length and its length is the straight distance
-//      between its cells (the triangle inequality does the rest).
+//      Heuristic: a relaxed cost-to-go per cell, by a Dijkstra backward from the goal disc
+//      over the plane: the lattice's offsets of every heading, entering a cell at the
+//      smallest of its states' step 2 factors (over all headings, collision states left
+//      out), a hair below (1e-9 relative and absolute, for round-off). Every lattice move
+//      projects onto one of its edges at no more than its own cost, so h is admissible and
+//      consistent; it counts the walls, the rail and the clearance the plain straight-line
+//      distance ignored (45.8 k -> 1.7 k expansions on the plan benchmark, the same cost).
+//      A cell the relaxation cannot connect to the goal (infinite h) is never opened: no
+//      state there reaches the goal either.
 //   4. Open set ordered by (f, h, state index), lazy deletion, at most expansions_max
 //      expansions per search: a budget, never a clock.
 //   5. If no path costs less than cost_ratio_max * |start - goal| (at least one step), grow
@@ -129,6 +135,12 @@ struct AStarWorkspace {
   std::vector<Slot> slots;            // per state: one cache line read per neighbour
   std::vector<OpenEntry> open;        // a binary heap
   std::vector<double> goal_distance_m;  // per cell, of the current search
+  struct CellEntry {
+    double cost = 0.0;
+    std::uint32_t cell = 0;
+  };
+  std::vector<double> cost_to_go;       // per cell, step 3's relaxed cost to the goal region
+  std::vector<CellEntry> cell_open;     // the relaxation's binary heap
   std::uint32_t generation = 0;
 };
 

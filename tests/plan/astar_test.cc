@@ -71,7 +71,7 @@ double MoveCost(const CSpace& cs, const LatticeMove& move, std::int64_t k, int i
 
 // Brute force: Dijkstra from (sx, sy, sk) over every state, then the cheapest goal state.
 double DijkstraCost(const CSpace& cs, int sx, int sy, std::int64_t sk, const Point2& goal, double radius_m,
-                    const AStarParams& params) {
+                    const AStarParams& params, double goal_yaw_rad = 0.0) {
   const std::int64_t w = cs.width, h = cs.height, k_n = cs.headings;
   std::vector<double> dist(static_cast<std::size_t>(w * h * k_n), std::numeric_limits<double>::infinity());
   using Entry = std::pair<double, std::int64_t>;
@@ -100,6 +100,9 @@ double DijkstraCost(const CSpace& cs, int sx, int sy, std::int64_t sk, const Poi
   for (std::int64_t s = 0; s < w * h * k_n; ++s) {
     const double cx = cs.origin_x_m + (s % w + 0.5) * cs.cell_m;
     const double cy = cs.origin_y_m + ((s % (w * h)) / w + 0.5) * cs.cell_m;
+    const double yaw = 2.0 * M_PI * static_cast<double>(s / (w * h)) / static_cast<double>(k_n);
+    const double off_rad = std::abs(std::remainder(yaw - goal_yaw_rad, 2.0 * M_PI));
+    if (off_rad > params.goal_heading_tolerance_rad + 1e-12) continue;
     if (std::hypot(cx - goal.x_m, cy - goal.y_m) <= radius_m) best = std::min(best, dist[s]);
   }
   return best;
@@ -156,6 +159,33 @@ TEST_CASE("A* finds the same optimal cost as brute-force Dijkstra on small C-spa
     ++compared;
   }
   CHECK(compared >= 6);  // at least two with walls
+}
+
+TEST_CASE("A* matches brute force with a goal heading, a wide goal and a strong clearance cost") {
+  // The heuristic relaxes the headings (plan/astar.h step 3): a goal that admits few headings
+  // and a clearance cost that differs much between headings are where it is least tight.
+  int compared = 0;
+  for (std::uint32_t seed = 11; seed <= 16; ++seed) {
+    const CSpace cs = Build(PatternGrid(seed, seed % 2 == 0 ? 47 : 97));
+    AStarParams params = OneRadius(seed <= 13 ? 0.3 : 0.6);
+    params.goal_heading_tolerance_rad = 0.3;
+    params.clearance_weight = 6.0;
+    params.clearance_m = 0.4;
+    const Point2 goal{3.4, 2.3};
+    const double goal_yaw_rad = seed % 3 == 0 ? 0.0 : 1.6;
+    const PlanResult result = PlanPath(cs, Pose2{0.55, 0.55, 0.0}, goal, params, nullptr, goal_yaw_rad);
+    const double oracle = DijkstraCost(cs, 5, 5, 0, goal, params.goal_radius_m, params, goal_yaw_rad);
+    INFO("seed " << seed << ": " << result.why);
+    if (!std::isfinite(oracle)) {
+      CHECK(result.failure == PlanFailure::kNoGoalReachable);
+      continue;
+    }
+    REQUIRE(result.ok);
+    CHECK(result.cost == Approx(oracle).epsilon(1e-12));
+    CHECK(PathCost(cs, result, params) == Approx(result.cost).epsilon(1e-12));
+    ++compared;
+  }
+  CHECK(compared >= 4);
 }
 
 TEST_CASE("paths keep off the walls where the corridor has room, and only when asked") {
