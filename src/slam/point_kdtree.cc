@@ -1,6 +1,7 @@
 #include "slam/point_kdtree.h"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 
 #include "base/check.h"
@@ -42,6 +43,8 @@ PointKdTree::PointKdTree(const std::vector<Eigen::Vector2d>& points_m)
     : points_m_(points_m), ids_(points_m.size()), axis_(points_m.size(), 0) {
   std::iota(ids_.begin(), ids_.end(), 0);
   Build(0, static_cast<int>(points_m_.size()));
+  slot_.resize(ids_.size());
+  for (std::size_t i = 0; i < ids_.size(); ++i) slot_[ids_[i]] = static_cast<int>(i);
 }
 
 void PointKdTree::Build(int lo, int hi) {  // step 1
@@ -93,10 +96,56 @@ void PointKdTree::Search(int lo, int hi, const Eigen::Vector2d& query_m, Best* b
   }
 }
 
+namespace {
+
+// Best::Offer for k = 1. `best` starts at (no index, the bound): a candidate at exactly the
+// bound is accepted, as Offer accepts it while the list is empty.
+constexpr int kNoIndex = std::numeric_limits<int>::max();
+
+inline void OfferNearest(int index, double distance2_m2, PointNeighbor* best) {
+  if (distance2_m2 < best->distance2_m2 || (distance2_m2 == best->distance2_m2 && index < best->index)) {
+    best->index = index;
+    best->distance2_m2 = distance2_m2;
+  }
+}
+
+}  // namespace
+
+void PointKdTree::SearchNearest(int lo, int hi, const Eigen::Vector2d& query_m, PointNeighbor* best) const {
+  // The same visit order and pruning test as Search; the answer is the minimum of the total
+  // order (distance, index) within the bound either way.
+  for (;;) {
+    if (hi - lo <= kLeafSize) {
+      for (int i = lo; i < hi; ++i) OfferNearest(ids_[i], (points_m_[i] - query_m).squaredNorm(), best);
+      return;
+    }
+    const int mid = lo + (hi - lo) / 2;
+    const int axis = axis_[mid];
+    OfferNearest(ids_[mid], (points_m_[mid] - query_m).squaredNorm(), best);
+    const double diff_m = query_m[axis] - points_m_[mid][axis];
+    if (diff_m < 0.0) {
+      SearchNearest(lo, mid, query_m, best);
+      lo = mid + 1;
+    } else {
+      SearchNearest(mid + 1, hi, query_m, best);
+      hi = mid;
+    }
+    if (diff_m * diff_m > best->distance2_m2) return;
+  }
+}
+
 PointNeighbor PointKdTree::Nearest(const Eigen::Vector2d& query_m, double distance2_m2_max) const {
-  PointNeighbor out;
-  KNearest(query_m, 1, distance2_m2_max, &out);
-  return out;
+  return Nearest(query_m, distance2_m2_max, -1);
+}
+
+PointNeighbor PointKdTree::Nearest(const Eigen::Vector2d& query_m, double distance2_m2_max, int hint_index) const {
+  PointNeighbor best{kNoIndex, distance2_m2_max};
+  if (hint_index >= 0 && hint_index < static_cast<int>(slot_.size())) {
+    OfferNearest(hint_index, (points_m_[slot_[hint_index]] - query_m).squaredNorm(), &best);
+  }
+  SearchNearest(0, static_cast<int>(points_m_.size()), query_m, &best);
+  if (best.index == kNoIndex) return PointNeighbor{};
+  return best;
 }
 
 int PointKdTree::KNearest(const Eigen::Vector2d& query_m, int k, double distance2_m2_max,

@@ -30,6 +30,12 @@ class PointKdTree {
   // The nearest point within sqrt(distance2_m2_max) of `query_m`, or index -1.
   PointNeighbor Nearest(const Eigen::Vector2d& query_m, double distance2_m2_max) const;
 
+  // The same answer, found faster from a hint: an input index (or -1) likely to be near the
+  // query -- ICP's closest point of the previous iteration. Within the bound, the hint's
+  // distance starts the search as the best so far, so most of the tree is pruned at once;
+  // the answer is still the exact nearest by (distance, index).
+  PointNeighbor Nearest(const Eigen::Vector2d& query_m, double distance2_m2_max, int hint_index) const;
+
   // Up to `k` (<= kMaxK) nearest points within sqrt(distance2_m2_max), nearest first;
   // returns how many were written to `out`.
   int KNearest(const Eigen::Vector2d& query_m, int k, double distance2_m2_max,
@@ -43,10 +49,13 @@ class PointKdTree {
 
   void Build(int lo, int hi);
   void Search(int lo, int hi, const Eigen::Vector2d& query_m, Best* best) const;
+  // Search for k = 1: no sorted list, the far side of a node as a loop.
+  void SearchNearest(int lo, int hi, const Eigen::Vector2d& query_m, PointNeighbor* best) const;
 
   std::vector<Eigen::Vector2d> points_m_;  // in tree order
   std::vector<int> ids_;                   // input index of each tree-order point
   std::vector<unsigned char> axis_;        // split axis of the node whose median is here
+  std::vector<int> slot_;                  // tree-order position of each input index
 };
 
 }  // namespace adit

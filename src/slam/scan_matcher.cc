@@ -15,14 +15,24 @@
 namespace adit {
 namespace {
 
+}  // namespace
+
 // Step 2: the reference with its closest-point index and line normals.
-struct ReferenceModel {
-  explicit ReferenceModel(const PointCloud2& cloud) : cloud(cloud), tree(cloud.points_m) {}
-  const PointCloud2& cloud;
+struct ScanReferenceModel {
+  explicit ScanReferenceModel(PointCloud2 finite) : cloud(std::move(finite)), tree(cloud.points_m) {}
+  PointCloud2 cloud;                     // the finite points (step 1)
   PointKdTree tree;
   std::vector<Eigen::Vector2d> normals;  // unit normal, or zero where no line fits
   std::vector<unsigned char> isolated;   // 1: too few neighbours to be matched at all
+  // The fields the normals were computed with.
+  std::int64_t normal_neighbors = 0;
+  double normal_radius_m = 0.0;
+  double line_ratio_max = 0.0;
 };
+
+namespace {
+
+using ReferenceModel = ScanReferenceModel;
 
 // The unit normal of the line through the neighbours of reference point `index`; zero if
 // they do not lie on a line (a corner); NaN if there are fewer than three (isolated).
@@ -73,8 +83,11 @@ struct NormalSystem {
   std::vector<int> matched;  // reference index per scan point, -1 if unmatched
 };
 
+// `nearest` holds each scan point's closest reference point of the previous iteration (-1:
+// none) as the search's hint, and returns this iteration's: the pose moves little between
+// iterations, so the old closest point is usually still the closest or near it.
 NormalSystem BuildSystem(const ReferenceModel& model, const PointCloud2& scan, const Pose2& T,
-                         double gate_m, const ScanMatchParams& params) {
+                         double gate_m, const ScanMatchParams& params, std::vector<int>* nearest) {
   NormalSystem system;
   const double c = std::cos(T.yaw_rad);
   const double s = std::sin(T.yaw_rad);
@@ -85,7 +98,8 @@ NormalSystem BuildSystem(const ReferenceModel& model, const PointCloud2& scan, c
   for (std::size_t i = 0; i < scan.points_m.size(); ++i) {
     const Eigen::Vector2d& p = scan.points_m[i];
     const Eigen::Vector2d q = R * p + t;
-    const PointNeighbor nn = model.tree.Nearest(q, query_m * query_m);
+    const PointNeighbor nn = model.tree.Nearest(q, query_m * query_m, (*nearest)[i]);
+    (*nearest)[i] = nn.index;
     if (nn.index < 0) continue;
     if (nn.distance2_m2 <= params.inlier_distance_m * params.inlier_distance_m) ++system.inliers;
     if (nn.distance2_m2 > gate_m * gate_m || model.isolated[nn.index] != 0) continue;
@@ -194,9 +208,10 @@ IcpRun RunIcp(const ReferenceModel& model, const PointCloud2& scan, const Pose2&
   std::vector<int> matched_1, matched_2;  // correspondences one and two iterations back
   int dither_run = 0;  // consecutive steps below dither_step_m with the gate (nearly) settled
   bool dither_ok = false;
+  std::vector<int> nearest(scan.points_m.size(), -1);  // closest points, the next search's hints
   for (int it = 0; it < params.iterations_max; ++it) {
     run.iterations = it + 1;
-    run.system = BuildSystem(model, scan, run.T_ref_scan, gate_m, params);
+    run.system = BuildSystem(model, scan, run.T_ref_scan, gate_m, params, &nearest);
     if (run.system.matches < params.points_min) {
       run.failure = "only " + std::to_string(run.system.matches) + " of " +
                     std::to_string(scan.size()) + " scan points have a reference point within " +
@@ -373,6 +388,19 @@ bool ScanMatchParams::IsValid(std::string* why) const {
   return correlative.IsValid(why);
 }
 
+ScanReference::ScanReference(const PointCloud2& reference, const ScanMatchParams& params)
+    : model_(std::make_unique<ScanReferenceModel>(FinitePoints(reference))) {
+  ADIT_CHECK(params.IsValid(nullptr));
+  model_->normal_neighbors = params.normal_neighbors;
+  model_->normal_radius_m = params.normal_radius_m;
+  model_->line_ratio_max = params.line_ratio_max;
+  ComputeNormals(params, model_.get());
+}
+
+ScanReference::~ScanReference() = default;
+ScanReference::ScanReference(ScanReference&&) noexcept = default;
+ScanReference& ScanReference::operator=(ScanReference&&) noexcept = default;
+
 ScanMatchResult MatchScans(const PointCloud2& reference, const PointCloud2& scan,
                            const Pose2& T_ref_scan_guess, const ScanMatchParams& params) {
   return MatchScansWithPrior(reference, scan, T_ref_scan_guess, Eigen::Matrix3d::Zero(), params);
@@ -382,12 +410,22 @@ ScanMatchResult MatchScansWithPrior(const PointCloud2& reference, const PointClo
                                     const Pose2& T_ref_scan_guess, const Eigen::Matrix3d& prior_information,
                                     const ScanMatchParams& params) {
   ADIT_CHECK(params.IsValid(nullptr));
+  return MatchScansWithPrior(ScanReference(reference, params), scan, T_ref_scan_guess, prior_information, params);
+}
+
+ScanMatchResult MatchScansWithPrior(const ScanReference& reference, const PointCloud2& scan,
+                                    const Pose2& T_ref_scan_guess, const Eigen::Matrix3d& prior_information,
+                                    const ScanMatchParams& params) {
+  ADIT_CHECK(params.IsValid(nullptr));
+  const ReferenceModel& model = reference.model();
+  ADIT_CHECK(model.normal_neighbors == params.normal_neighbors && model.normal_radius_m == params.normal_radius_m &&
+             model.line_ratio_max == params.line_ratio_max);
   const Pose2& guess = T_ref_scan_guess;
   if (!std::isfinite(guess.x_m) || !std::isfinite(guess.y_m) || !std::isfinite(guess.yaw_rad)) {
     return Failure(guess, "the guess is not finite");
   }
   const PointCloud2 scan_clean = FinitePoints(scan);  // step 1
-  const PointCloud2 reference_clean = FinitePoints(reference);
+  const PointCloud2& reference_clean = model.cloud;
   if (scan_clean.size() < params.points_min || reference_clean.size() < params.points_min) {
     return Failure(guess, "too few points: scan " + std::to_string(scan_clean.size()) +
                               ", reference " + std::to_string(reference_clean.size()) +
@@ -398,8 +436,6 @@ ScanMatchResult MatchScansWithPrior(const PointCloud2& reference, const PointClo
   prior.guess = guess;
   prior.information = 0.5 * (prior_information + prior_information.transpose());
   prior.active = !prior.information.isZero(0.0);
-  ReferenceModel model(reference_clean);  // step 2
-  ComputeNormals(params, &model);
   const double L_m = RotationLength(scan_clean, params);
   Pose2 start = guess;  // step 3
   bool searched = false;

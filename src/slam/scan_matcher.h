@@ -29,6 +29,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include <Eigen/Core>
@@ -106,6 +107,25 @@ struct ScanMatchResult {
   bool ok() const { return failure.empty(); }
 };
 
+// The reference side of step 1-2, prepared once: its finite points, their k-d tree and line
+// normals. Matching many scans against one reference (Slam2d between key scans: most scans
+// are not key scans) then builds them once, not per scan; the results are the same bytes as
+// MatchScans on the cloud. Only the normal_* and line_ratio_max fields of `params` are used;
+// a match must use the same values (checked).
+struct ScanReferenceModel;
+class ScanReference {
+ public:
+  ScanReference(const PointCloud2& reference, const ScanMatchParams& params);
+  ~ScanReference();
+  ScanReference(ScanReference&&) noexcept;
+  ScanReference& operator=(ScanReference&&) noexcept;
+
+  const ScanReferenceModel& model() const { return *model_; }
+
+ private:
+  std::unique_ptr<ScanReferenceModel> model_;
+};
+
 // Aligns `scan` to `reference` from T_ref_scan_guess (use the identity with no odometry and
 // set correlative_always). On failure (ok() false) T_ref_scan is the guess and the
 // information is zero: the caller falls back on odometry and flags it. `params` must be
@@ -121,6 +141,11 @@ ScanMatchResult MatchScans(const PointCloud2& reference, const PointCloud2& scan
 // the returned information are the scan's own (the prior is the caller's to add). A zero
 // matrix is MatchScans.
 ScanMatchResult MatchScansWithPrior(const PointCloud2& reference, const PointCloud2& scan,
+                                    const Pose2& T_ref_scan_guess, const Eigen::Matrix3d& prior_information,
+                                    const ScanMatchParams& params);
+
+// As MatchScansWithPrior, against a prepared reference.
+ScanMatchResult MatchScansWithPrior(const ScanReference& reference, const PointCloud2& scan,
                                     const Pose2& T_ref_scan_guess, const Eigen::Matrix3d& prior_information,
                                     const ScanMatchParams& params);
 

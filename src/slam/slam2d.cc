@@ -192,7 +192,7 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
     const Matrix3 prior = params_.odometry_prior && GuessFromOdometry() ? OdometryInformation(increment_guess)
                                                                          : Matrix3::Zero().eval();
     const ScanMatchResult match =
-        MatchScansWithPrior(reference_, cloud_base, Between(T_front_key, T_front_guess), prior, params_.matcher);
+        MatchScansWithPrior(*reference_model_, cloud_base, Between(T_front_key, T_front_guess), prior, params_.matcher);
     if (params_.odometry_calibration && GuessFromOdometry()) {
       Calibrate(increment_guess, Between(*T_front_previous_, T_front_key * match.T_ref_scan_alone), match);
     }
@@ -253,6 +253,7 @@ void Slam2d::RebuildReference() {
   reference_.points_m.clear();
   const Pose2& T_front_newest = key_scans_.back().T_front_base;
   for (const KeyScan& key : key_scans_) AppendTransformed(key.cloud_base, Between(T_front_newest, key.T_front_base), &reference_);
+  reference_model_.emplace(reference_, params_.matcher);
 }
 
 void Slam2d::StartLocalMap(TimeUs time_us, const Pose2& T_front_base) {

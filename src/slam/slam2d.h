@@ -226,6 +226,9 @@ class Slam2d {
   Pose2 increment_previous_;       // T_prev_scan, for the constant-velocity guess
   std::deque<KeyScan> key_scans_;  // newest at the back, at most recent_scans
   PointCloud2 reference_;          // key scans in the newest key scan's frame
+  // reference_ prepared for matching (tree, normals): it changes only at key scans, and
+  // most scans are not key scans.
+  std::optional<ScanReference> reference_model_;
   // Back end.
   std::vector<LocalMap> maps_;
   PoseGraph graph_;

@@ -124,6 +124,37 @@ TEST_CASE("The k-d tree answers as brute force does, ties to the smaller index")
   CHECK(tree.Nearest(Eigen::Vector2d(100.0, 100.0), 1.0).index == -1);
 }
 
+TEST_CASE("The k-d tree's Nearest with a bound and any hint answers as brute force does") {
+  std::vector<Eigen::Vector2d> points;
+  for (int i = 0; i < 19; ++i) {
+    for (int j = 0; j < 13; ++j) points.emplace_back(0.25 * i, 0.25 * j);  // ties everywhere
+  }
+  points.push_back(points[40]);  // a duplicate: the smaller index must win from either hint
+  const PointKdTree tree(points);
+  const int n = static_cast<int>(points.size());
+  int found = 0;
+  for (int q = 0; q < 300; ++q) {
+    const Eigen::Vector2d query(0.0625 * (q % 83) - 0.3, 0.05 * (q % 71) - 0.2);
+    for (double bound2_m2 : {0.0, 0.015625, 0.02, 0.3, 1e9}) {
+      PointNeighbor brute;
+      for (int i = 0; i < n; ++i) {
+        const double d2 = (points[i] - query).squaredNorm();
+        if (d2 <= bound2_m2 && (brute.index < 0 || d2 < brute.distance2_m2)) brute = PointNeighbor{i, d2};
+      }
+      // No hint, the answer itself, a far point, the duplicate, an out-of-range index.
+      for (int hint : {-1, brute.index, (q * 37) % n, 40, n - 1, n + 5}) {
+        const PointNeighbor nn = tree.Nearest(query, bound2_m2, hint);
+        REQUIRE(nn.index == brute.index);
+        if (brute.index >= 0) REQUIRE(nn.distance2_m2 == brute.distance2_m2);
+      }
+      found += brute.index >= 0 ? 1 : 0;
+    }
+  }
+  CHECK(found > 300);  // the bounds both find and miss
+  CHECK(found < 1500);
+  CHECK(tree.Nearest(points[40], 0.0, n - 1).index == 40);
+}
+
 TEST_CASE("The correlative search alone lands within a cell of a known offset") {
   const testing::World world = testing::Room();
   const Pose2 T_a_b{-0.42, 0.37, 0.3};

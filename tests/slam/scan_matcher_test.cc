@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -198,6 +199,33 @@ TEST_CASE("A pose prior: weak leaves the scan's answer, strong holds the guess")
   const ScanMatchResult plain = MatchScans(reference, scan, guess, params);
   CHECK(none.T_ref_scan.x_m == plain.T_ref_scan.x_m);
   CHECK(none.T_ref_scan.yaw_rad == plain.T_ref_scan.yaw_rad);
+}
+
+// ScanReference: one prepared reference matched against several scans gives exactly what
+// matching each scan against the cloud gives (no state kept between matches; NaN points in
+// the reference dropped alike).
+TEST_CASE("A prepared reference matches as the cloud does, scan after scan") {
+  ScanMatchParams params;
+  params.correlative_always = false;
+  PointCloud2 reference = CastCloud(testing::LCorridor(), Pose2{0.5, -0.2, 0.3});
+  reference.points_m.insert(reference.points_m.begin() + 3, Eigen::Vector2d(std::nan(""), 1.0));
+  const ScanReference prepared(reference, params);
+  const Eigen::Matrix3d prior = Eigen::Vector3d(1e2, 1e2, 1e3).asDiagonal();
+  for (int i = 0; i < 4; ++i) {
+    const Pose2 truth{0.05 * i, -0.03 * i, 0.01 * i};
+    const PointCloud2 scan = CastCloud(testing::LCorridor(), Pose2{0.5, -0.2, 0.3} * truth);
+    const Pose2 guess{0.04 * i, 0.0, 0.0};
+    const Eigen::Matrix3d p = (i % 2 == 0) ? prior : Eigen::Matrix3d::Zero().eval();
+    const ScanMatchResult a = MatchScansWithPrior(prepared, scan, guess, p, params);
+    const ScanMatchResult b = MatchScansWithPrior(reference, scan, guess, p, params);
+    REQUIRE(a.ok());
+    CHECK(ErrorOf(a.T_ref_scan, truth).translation_m < 0.01);
+    CHECK(a.T_ref_scan.x_m == b.T_ref_scan.x_m);
+    CHECK(a.T_ref_scan.y_m == b.T_ref_scan.y_m);
+    CHECK(a.T_ref_scan.yaw_rad == b.T_ref_scan.yaw_rad);
+    CHECK(a.iterations == b.iterations);
+    CHECK(a.information == b.information);
+  }
 }
 
 TEST_CASE("A pose prior in a featureless corridor: the axis follows the guess, the walls fix the rest") {
