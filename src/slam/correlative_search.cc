@@ -56,12 +56,50 @@ bool MakeGrid(const PointCloud2& reference, const PointCloud2& scan, const Pose2
   return true;
 }
 
+// The quantised kernel lround(255 exp(-x)) for x = d^2 / (2 sigma^2), without an exp per
+// cell: a table over x in buckets of 1/1024, each holding the value shared by the whole
+// bucket, or -1 where the value changes inside it (or comes within 1e-9 of a rounding
+// boundary, where exp's last bit could decide), which then computes exp exactly as before.
+// The function decreases with x, so equal rounded values at both ends, clear of the
+// boundaries, hold for the whole bucket: the value is the same as the exp's, bit for bit.
+class KernelLevels {
+ public:
+  KernelLevels() {
+    table_.resize(static_cast<std::size_t>(std::ceil(kZeroFrom * kPerUnit)) + 1);
+    for (std::size_t i = 0; i < table_.size(); ++i) {
+      const double hi = 255.0 * std::exp(-static_cast<double>(i) / kPerUnit);        // at the bucket's start
+      const double lo = 255.0 * std::exp(-static_cast<double>(i + 1) / kPerUnit);    // at its end
+      const long level = std::lround(hi);
+      const bool clear = level == std::lround(lo) && lo > level - 0.5 + 1e-9 && hi < level + 0.5 - 1e-9;
+      table_[i] = clear ? static_cast<int>(level) : -1;
+    }
+  }
+
+  std::uint16_t operator()(double x) const {
+    if (!(x < kZeroFrom)) return 0;  // 255 exp(-x) < 0.5 by a wide margin
+    const int level = table_[static_cast<std::size_t>(x * kPerUnit)];
+    if (level >= 0) return static_cast<std::uint16_t>(level);
+    return static_cast<std::uint16_t>(std::lround(255.0 * std::exp(-x)));
+  }
+
+ private:
+  static constexpr double kPerUnit = 1024.0;
+  static constexpr double kZeroFrom = 6.2344 + 1e-3;  // ln(510) = 6.2344: the value rounds to 0
+  std::vector<int> table_;
+};
+
+const KernelLevels& Levels() {
+  static const KernelLevels levels;  // the same table for every sigma: it is over x
+  return levels;
+}
+
 // Each cell keeps the largest kernel value of any reference point: max is order-free.
 void StampReference(const PointCloud2& reference, const CorrelativeSearchParams& params,
                     LikelihoodGrid* grid) {
   const double res_m = params.resolution_m;
   const int radius = static_cast<int>(std::ceil(3.0 * params.kernel_sigma_m / res_m));
   const double inv_two_sigma2 = 1.0 / (2.0 * params.kernel_sigma_m * params.kernel_sigma_m);
+  const KernelLevels& levels = Levels();
   for (const Eigen::Vector2d& p : reference.points_m) {
     const int cx = static_cast<int>(std::floor((p.x() - grid->x0_m) / res_m));
     const int cy = static_cast<int>(std::floor((p.y() - grid->y0_m) / res_m));
@@ -70,9 +108,9 @@ void StampReference(const PointCloud2& reference, const CorrelativeSearchParams&
       for (int ix = std::max(0, cx - radius); ix <= std::min(grid->width - 1, cx + radius);
            ++ix) {
         const double dx_m = grid->x0_m + (ix + 0.5) * res_m - p.x();
-        const double value = 255.0 * std::exp(-(dx_m * dx_m + dy_m * dy_m) * inv_two_sigma2);
+        const std::uint16_t value = levels((dx_m * dx_m + dy_m * dy_m) * inv_two_sigma2);
         std::uint16_t& cell = grid->cells[static_cast<std::size_t>(iy) * grid->width + ix];
-        cell = std::max(cell, static_cast<std::uint16_t>(std::lround(value)));
+        cell = std::max(cell, value);
       }
     }
   }
@@ -114,6 +152,8 @@ void ScoreYaw(const LikelihoodGrid& grid, const std::vector<Eigen::Vector2d>& po
 }
 
 }  // namespace
+
+std::uint16_t CorrelativeKernelLevel(double x) { return Levels()(x); }
 
 bool CorrelativeSearchParams::IsValid(std::string* why) const {
   auto fail = [why](const char* text) {

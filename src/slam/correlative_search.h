@@ -51,6 +51,10 @@ struct CorrelativeSearchResult {
   std::string failure;      // why not found
 };
 
+// Step 1's quantised kernel, lround(255 exp(-x)) for x = d^2 / (2 sigma^2) >= 0, from a
+// table (the same values as the exp, without one per cell); exposed for its test.
+std::uint16_t CorrelativeKernelLevel(double x);
+
 // Searches poses around T_ref_scan_guess. Points must be finite (slam/point_cloud2.h
 // FinitePoints); `params` must be valid.
 CorrelativeSearchResult CorrelativeSearch(const PointCloud2& reference, const PointCloud2& scan,

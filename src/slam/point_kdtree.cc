@@ -24,9 +24,12 @@ struct PointKdTree::Best {
           (distance2_m2 == worst.distance2_m2 && index > worst.index)) {
         return;
       }
-    } else {
-      ++count;
     }
+    // A hinted point is offered again by the search: keep it once.
+    for (int j = 0; j < count; ++j) {
+      if (items[j].index == index) return;
+    }
+    if (count < k) ++count;
     int slot = count - 1;
     while (slot > 0 && (items[slot - 1].distance2_m2 > distance2_m2 ||
                         (items[slot - 1].distance2_m2 == distance2_m2 &&
@@ -150,10 +153,22 @@ PointNeighbor PointKdTree::Nearest(const Eigen::Vector2d& query_m, double distan
 
 int PointKdTree::KNearest(const Eigen::Vector2d& query_m, int k, double distance2_m2_max,
                           PointNeighbor* out) const {
+  return KNearest(query_m, k, distance2_m2_max, nullptr, 0, out);
+}
+
+int PointKdTree::KNearest(const Eigen::Vector2d& query_m, int k, double distance2_m2_max, const int* hints,
+                          int hint_count, PointNeighbor* out) const {
   ADIT_CHECK(k >= 1 && k <= kMaxK);
   Best best;
   best.k = k;
   best.bound2_m2 = distance2_m2_max;
+  // The k best by (distance, index) do not depend on the order of the offers.
+  for (int h = 0; h < hint_count; ++h) {
+    const int index = hints[h];
+    if (index >= 0 && index < static_cast<int>(slot_.size())) {
+      best.Offer(index, (points_m_[slot_[index]] - query_m).squaredNorm());
+    }
+  }
   Search(0, static_cast<int>(points_m_.size()), query_m, &best);
   for (int i = 0; i < best.count; ++i) out[i] = best.items[i];
   if (best.count == 0 && k >= 1) out[0] = PointNeighbor{};

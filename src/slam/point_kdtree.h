@@ -41,6 +41,12 @@ class PointKdTree {
   int KNearest(const Eigen::Vector2d& query_m, int k, double distance2_m2_max,
                PointNeighbor* out) const;
 
+  // The same answer, found faster from hints: input indices (any, repeats and out-of-range
+  // ones ignored) likely to be among the answer -- a point's neighbours in beam order. They
+  // are offered first, so the search starts with a tight bound.
+  int KNearest(const Eigen::Vector2d& query_m, int k, double distance2_m2_max, const int* hints,
+               int hint_count, PointNeighbor* out) const;
+
   static constexpr int kMaxK = 16;
 
  private:

@@ -39,8 +39,13 @@ using ReferenceModel = ScanReferenceModel;
 Eigen::Vector2d LineNormal(const ReferenceModel& model, int index, const ScanMatchParams& p) {
   PointNeighbor neighbors[PointKdTree::kMaxK];
   const int k = static_cast<int>(std::min<std::int64_t>(p.normal_neighbors, PointKdTree::kMaxK));
-  const int count = model.tree.KNearest(model.cloud.points_m[index], k,
-                                        p.normal_radius_m * p.normal_radius_m, neighbors);
+  // Hints: the points next to it in the cloud's order, neighbouring beams of one scan.
+  int hints[PointKdTree::kMaxK];
+  const int first = std::max(0, index - k / 2);
+  const int hint_count = std::min(k, model.cloud.size() - first);
+  for (int h = 0; h < hint_count; ++h) hints[h] = first + h;
+  const int count = model.tree.KNearest(model.cloud.points_m[index], k, p.normal_radius_m * p.normal_radius_m,
+                                        hints, hint_count, neighbors);
   if (count < 3) return Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
   Eigen::Vector2d mean_m = Eigen::Vector2d::Zero();
   for (int i = 0; i < count; ++i) mean_m += model.cloud.points_m[neighbors[i].index];

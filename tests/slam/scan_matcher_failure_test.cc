@@ -5,6 +5,7 @@
 // ties; the correlative search alone; parameter validation.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <limits>
 
 #include "base/params.h"
@@ -153,6 +154,29 @@ TEST_CASE("The k-d tree's Nearest with a bound and any hint answers as brute for
   CHECK(found > 300);  // the bounds both find and miss
   CHECK(found < 1500);
   CHECK(tree.Nearest(points[40], 0.0, n - 1).index == 40);
+}
+
+TEST_CASE("The correlative kernel's table gives lround(255 exp(-x)), at rounding boundaries too") {
+  int mismatches = 0;
+  int checked = 0;
+  auto check = [&](double x) {
+    ++checked;
+    if (CorrelativeKernelLevel(x) != static_cast<std::uint16_t>(std::lround(255.0 * std::exp(-x)))) ++mismatches;
+  };
+  for (int i = 0; i <= 800000; ++i) check(i * 1e-5);  // 0..8, past the zero level
+  for (int level = 1; level <= 255; ++level) {
+    // The x where the value steps from level to level - 1, and the doubles around it.
+    const double boundary = -std::log((level - 0.5) / 255.0);
+    double x = boundary;
+    for (int j = 0; j < 50; ++j) x = std::nextafter(x, 0.0);
+    for (int j = 0; j < 100; ++j, x = std::nextafter(x, 10.0)) check(x);
+  }
+  check(0.0);
+  check(1e300);
+  CHECK(checked > 800000);
+  CHECK(mismatches == 0);
+  CHECK(CorrelativeKernelLevel(0.0) == 255);
+  CHECK(CorrelativeKernelLevel(7.0) == 0);
 }
 
 TEST_CASE("The correlative search alone lands within a cell of a known offset") {
