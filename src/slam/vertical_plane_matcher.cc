@@ -143,10 +143,17 @@ bool PlaneMatchParams::IsValid(std::string* why) const {
 
 PlaneMatchResult MatchPlaneScans(const PlaneScan& reference, const PlaneScan& scan, const Pose2& guess,
                                  const PlaneMatchParams& params) {
+  return MatchPlaneScansJoint(std::vector<PlaneScan>{reference}, scan, guess, params);
+}
+
+PlaneMatchResult MatchPlaneScansJoint(const std::vector<PlaneScan>& references, const PlaneScan& scan,
+                                      const Pose2& guess, const PlaneMatchParams& params) {
   ADIT_CHECK(params.IsValid(nullptr));
+  ADIT_CHECK(!references.empty());
   PlaneMatchResult result;
   result.T_ref_scan = guess;
   const int n = scan.points.size();
+  const PlaneScan& reference = references.front();
   if (n < params.points_min || reference.points.size() < params.points_min) {
     result.failure = "too few points: scan " + std::to_string(n) + ", reference " +
                      std::to_string(reference.points.size()) + ", points_min " + std::to_string(params.points_min);
@@ -156,7 +163,12 @@ PlaneMatchResult MatchPlaneScans(const PlaneScan& reference, const PlaneScan& sc
     result.failure = "the guess is not finite";
     return result;
   }
-  const std::vector<Segment> segments = Polyline(reference, params);
+  // One polyline per reference (beam order holds within a scan only); a scan point takes a
+  // correspondence in each, so every reference pulls on the pose by what it shares.
+  std::vector<std::vector<Segment>> polylines;
+  for (const PlaneScan& r : references) {
+    if (r.points.size() >= params.points_min) polylines.push_back(Polyline(r, params));
+  }
   double sum_m2 = 0.0;
   for (const Eigen::Vector2d& p : scan.points.points_m) sum_m2 += p.squaredNorm();
   const double L_m = std::max(0.1, std::sqrt(sum_m2 / n));
@@ -168,7 +180,15 @@ PlaneMatchResult MatchPlaneScans(const PlaneScan& reference, const PlaneScan& sc
   System sys;
   for (int it = 0; it < params.iterations_max; ++it) {  // step 4
     result.iterations = it + 1;
-    sys = Build(segments, scan, T, gate_m, params);
+    sys = Build(polylines.front(), scan, T, gate_m, params);
+    for (std::size_t k = 1; k < polylines.size(); ++k) {
+      const System more = Build(polylines[k], scan, T, gate_m, params);
+      sys.H += more.H;
+      sys.g += more.g;
+      sys.weight_sum += more.weight_sum;
+      sys.sum_r2_m2 += more.sum_r2_m2;
+      sys.matches += more.matches;  // inliers: the first reference's only (a fraction of the scan)
+    }
     if (sys.matches < params.points_min) {
       result.failure = "only " + std::to_string(sys.matches) + " of " + std::to_string(n) +
                        " scan points lie within " + std::to_string(gate_m) + " m of the reference polyline";

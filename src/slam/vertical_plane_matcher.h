@@ -39,6 +39,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -110,5 +111,12 @@ struct PlaneMatchResult {
 // `params` must be valid (checked).
 PlaneMatchResult MatchPlaneScans(const PlaneScan& reference, const PlaneScan& scan, const Pose2& T_ref_scan_guess,
                                  const PlaneMatchParams& params);
+
+// The scan against several references at once, all in the frame of the first (its T_ref_scan):
+// each scan point takes its nearest segment in every reference and all residuals enter one
+// Gauss-Newton system. The inlier fraction is the first reference's. `references` must not be
+// empty; a reference with fewer than points_min points is skipped.
+PlaneMatchResult MatchPlaneScansJoint(const std::vector<PlaneScan>& references, const PlaneScan& scan,
+                                      const Pose2& T_ref_scan_guess, const PlaneMatchParams& params);
 
 }  // namespace adit::slam

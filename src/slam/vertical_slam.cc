@@ -37,6 +37,8 @@ bool VerticalSlamParams::IsValid(std::string* why) const {
   if (!(key_distance_m > 0.0 && key_distance_m <= 100.0)) return fail("key_distance_m must be in (0, 100]");
   if (!(key_pitch_rad > 0.0 && key_pitch_rad <= 1.0)) return fail("key_pitch_rad must be in (0, 1]");
   if (!(key_yaw_rad > 0.0 && key_yaw_rad <= 3.2)) return fail("key_yaw_rad must be in (0, 3.2]");
+  if (key_references < 1 || key_references > 16) return fail("key_references must be in [1, 16]");
+  if (!(reference_distance_m_max > 0.0)) return fail("reference_distance_m_max must be > 0");
   if (!matcher.IsValid(why)) return false;
   return filters.IsValid(why);
 }
@@ -59,6 +61,10 @@ void VerticalSlam::AddHorizontal(TimeUs time_us, const Pose2& T_map_base, const 
 }
 
 void VerticalSlam::MakeKey(const PlaneScan& scan) {
+  if (has_key_ && params_.key_references > 1) {
+    past_keys_.push_back(PastKey{key_, T_world_key_});
+    if (static_cast<std::int64_t>(past_keys_.size()) > params_.key_references - 1) past_keys_.erase(past_keys_.begin());
+  }
   key_ = scan;
   has_key_ = true;
   // The key keeps the full rotation, roll included: a vehicle turning on a grade rolls (yawed
@@ -72,6 +78,39 @@ void VerticalSlam::MakeKey(const PlaneScan& scan) {
   u_horizontal_since_key_m_ = 0.0;
   T_key_base_plane_ = Pose2{};
   ++stats_.keys;
+}
+
+// An earlier key's plane points in the newest key's plane: through the 3-D poses, the
+// lateral offset dropped (floor and roof are level across the drift; walls were filtered).
+PlaneScan VerticalSlam::InKeyFrame(const PlaneScan& scan, const Eigen::Isometry3d& T_world_scan) const {
+  const Eigen::Isometry3d T_key_scan = T_world_key_.inverse() * T_world_scan;
+  PlaneScan out;
+  out.points.points_m.reserve(scan.points.points_m.size());
+  for (const Eigen::Vector2d& p : scan.points.points_m) {
+    const Eigen::Vector3d q = T_key_scan * Eigen::Vector3d(p.x(), 0.0, p.y());
+    out.points.points_m.emplace_back(q.x(), q.z());
+  }
+  const Eigen::Vector3d o = T_key_scan * Eigen::Vector3d(scan.origin_m.x(), 0.0, scan.origin_m.y());
+  out.origin_m = Eigen::Vector2d(o.x(), o.z());
+  return out;
+}
+
+// Why: a key placed by its match to the newest key alone inherits that match's pitch error,
+// and the errors add up key to key (a random walk in pitch, integrated into height). Matched
+// against several earlier keys at once, the new key's pitch is pulled towards their mean.
+void VerticalSlam::PlaceKey(const PlaneScan& plane) {
+  std::vector<PlaneScan> references{key_};
+  for (auto it = past_keys_.rbegin(); it != past_keys_.rend(); ++it) {
+    const PlaneScan in_key = InKeyFrame(it->scan, it->T_world_key);
+    const double behind_m = T_key_base_plane_.x_m - (T_world_key_.inverse() * it->T_world_key).translation().x();
+    if (behind_m > params_.reference_distance_m_max) break;
+    references.push_back(in_key);
+  }
+  if (references.size() < 2) return;
+  const PlaneMatchResult joint = MatchPlaneScansJoint(references, plane, T_key_base_plane_, params_.matcher);
+  if (!joint.ok()) return;  // the newest key's match stands
+  T_key_base_plane_ = joint.T_ref_scan;
+  T_world_base_ = T_world_key_ * KeyToBase(T_key_base_plane_);
 }
 
 // Step 5: forward, height and pitch from the plane; lateral and yaw from the horizontal.
@@ -158,9 +197,13 @@ VerticalSlamUpdate VerticalSlam::AddVerticalScan(TimeUs time_us, const LaserScan
                      std::abs(T_key_base_plane_.yaw_rad) >= params_.key_pitch_rad ||
                      std::abs(h.yaw_rad) >= params_.key_yaw_rad;
   if (update.matched && moved) {
+    PlaceKey(plane);
+    update.T_world_base = T_world_base();
     MakeKey(plane);
     update.new_key = true;
   } else if (!update.matched && points.size() >= params_.matcher.points_min) {
+    past_keys_.clear();  // a new chain: the earlier keys are not tied to it
+    has_key_ = false;
     MakeKey(plane);  // a usable scan that does not match: restart the chain here
     update.new_key = true;
   }

@@ -36,6 +36,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -70,6 +71,11 @@ struct VerticalSlamParams {
   // divided by cos(pitch) for the distance along the floor. false: it is already along the
   // floor (a real wheel odometer), not divided.
   bool forward_is_plan = true;
+  // A new key is placed by one more match against the newest key and up to key_references - 1
+  // earlier keys at once (their points brought into the newest key's frame by the chain's own
+  // poses), each no farther back than reference_distance_m_max. 1: the newest key only.
+  std::int64_t key_references = 1;
+  double reference_distance_m_max = 14.0;
   PlaneMatchParams matcher;
   VerticalFilterParams filters;
 
@@ -79,6 +85,8 @@ struct VerticalSlamParams {
     v.Field("key_pitch_rad", key_pitch_rad, "rad", "pitch change from the last key that makes a key");
     v.Field("key_yaw_rad", key_yaw_rad, "rad", "yaw change from the last key that makes a key");
     v.Field("forward_is_plan", forward_is_plan, "", "the horizontal forward increment is a plan distance");
+    v.Field("key_references", key_references, "", "keys a new key is matched against (newest included)");
+    v.Field("reference_distance_m_max", reference_distance_m_max, "m", "an earlier key farther back is not matched");
     v.Group("matcher", matcher, "vertical-plane matcher (slam/vertical_plane_matcher.h)");
     v.Group("filters", filters, "wall-grazing and floor-hit filters (slam/vertical_slam_filters.h)");
   }
@@ -131,12 +139,19 @@ class VerticalSlam {
 
  private:
   void MakeKey(const PlaneScan& scan);
+  void PlaceKey(const PlaneScan& plane);
+  PlaneScan InKeyFrame(const PlaneScan& scan, const Eigen::Isometry3d& T_world_scan) const;
   Eigen::Isometry3d KeyToBase(const Pose2& T_key_base_plane) const;
 
   VerticalSlamParams params_;
   Eigen::Isometry3d T_world_base_;
   Eigen::Isometry3d T_world_key_;
   PlaneScan key_;                   // the key scan's plane points, in its frame
+  struct PastKey {
+    PlaneScan scan;
+    Eigen::Isometry3d T_world_key;
+  };
+  std::vector<PastKey> past_keys_;  // earlier keys of this chain, oldest first (key_references - 1 at most)
   bool has_key_ = false;
   bool has_horizontal_ = false;
   Pose2 T_key_base_plane_;          // last scan in the newest key's plane frame

@@ -15,6 +15,13 @@
 //                      [--sigma 0.01] (laser range noise, m) [--key-distance 0.5] (m)
 //                      [--key-yaw 0.05] (rad) [--odo-yaw-sigma 0.005] (rad/sqrt m)
 //                      [--odo-distance-sigma 0.02] (m/sqrt m): the wheel odometry's noise
+//                      [--key-references 3] [--reference-distance 14] (m): the earlier keys
+//                      a new key is matched against (VerticalSlamParams)
+//                      [--width 4] (m): drift width
+//                      [--scans D] (m): a row per scan over the first D m (plan x, height
+//                      error, pitch error, new key, wall points dropped)
+//                      [--keys]: a row per key scan (plan x, height error m, pitch error mrad,
+//                      the horizontal estimate's forward error m)
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -40,14 +47,19 @@ struct Options {
   bool use_truth = false;  // the true plan pose as the horizontal estimate (isolates the vertical part)
   bool wall_filter = true;
   bool floor_filter = true;
+  double print_scans_m = 0.0;  // > 0: a row per scan over this first distance
+  bool print_keys = false;  // a row per key scan: its height, pitch and forward errors
   double speed_mps = 0.5;
   double weave_m = 0.3;
   std::uint64_t seed = 1;
   double grade_m = 300.0;
   double grade = 0.05;
+  double width_m = 4.0;  // drift width (a wide drift keeps the side walls out of the vertical plane)
   double sigma_m = 0.01;
   double key_distance_m = VerticalSlamParams{}.key_distance_m;
   double key_yaw_rad = VerticalSlamParams{}.key_yaw_rad;
+  std::int64_t key_references = VerticalSlamParams{}.key_references;
+  double reference_distance_m = VerticalSlamParams{}.reference_distance_m_max;
   sim::OdometryParams odometry;
 };
 
@@ -72,6 +84,16 @@ Options Parse(int argc, char** argv) {
       o.use_truth = v == "truth";
     } else if (a == "--no-wall-filter") {
       o.wall_filter = false;
+    } else if (a == "--key-references") {
+      o.key_references = std::atoll(next());
+    } else if (a == "--reference-distance") {
+      o.reference_distance_m = std::atof(next());
+    } else if (a == "--width") {
+      o.width_m = std::atof(next());
+    } else if (a == "--scans") {
+      o.print_scans_m = std::atof(next());
+    } else if (a == "--keys") {
+      o.print_keys = true;
     } else if (a == "--no-floor-filter") {
       o.floor_filter = false;
     } else if (a == "--speed") {
@@ -119,6 +141,7 @@ int main(int argc, char** argv) {
   vs_testing::RampSpec spec;
   spec.grade_m = o.grade_m;
   spec.grade = o.grade;
+  spec.width_m = o.width_m;
   const sim::World world = vs_testing::RampWorld(spec);
   sim::LaserParams laser;
   laser.range_sigma_m = o.sigma_m;
@@ -130,6 +153,8 @@ int main(int argc, char** argv) {
   params.filters.floor_filter = o.floor_filter;
   params.key_distance_m = o.key_distance_m;
   params.key_yaw_rad = o.key_yaw_rad;
+  params.key_references = o.key_references;
+  params.reference_distance_m_max = o.reference_distance_m;
   std::string why;
   if (!params.IsValid(&why)) {
     std::fprintf(stderr, "%s\n", why.c_str());
@@ -151,6 +176,7 @@ int main(int argc, char** argv) {
   double worst_z_m = 0.0, worst_at_m = 0.0, worst_pitch_rad = 0.0, top_error_m = 0.0;
   std::int64_t floor_dropped = 0, floor_scans = 0;
   double next_print_m = 0.0;
+  double first_h_x_m = 0.0;  // the horizontal estimate's x at the first step (odometry starts at 0)
   Pose2 previous = PlanPose(x0_m, 0.0, o.weave_m);
   std::printf("  plan_x_m  truth_z_m  error_z_m  error_pitch_mrad\n");
   for (std::int64_t k = 0;; ++k) {
@@ -171,6 +197,7 @@ int main(int argc, char** argv) {
       horizontal.AddOdometry(t_us, odo);
       T_map_base = horizontal.AddScan(t_us, filtered.scan, h_mount).T_map_base;
     }
+    if (k == 0) first_h_x_m = T_map_base.x_m;
     vertical.AddHorizontal(t_us, T_map_base, ScanToPointCloud(filtered.scan, h_mount));
     const VerticalSlamUpdate update = vertical.AddVerticalScan(t_us, r.vertical, v_mount);
 
@@ -180,6 +207,15 @@ int main(int argc, char** argv) {
     if (std::abs(error_z_m) > std::abs(worst_z_m)) worst_z_m = error_z_m, worst_at_m = plan.x_m;
     worst_pitch_rad = std::max(worst_pitch_rad, std::abs(error_pitch_rad));
     if (plan.x_m <= spec.grade_m) top_error_m = error_z_m;
+    if (o.print_scans_m > 0.0 && s_m < o.print_scans_m) {
+      std::printf("scan %10.4f %+10.4f %+10.4f %d %d\n", plan.x_m, error_z_m, 1e3 * error_pitch_rad, update.new_key ? 1 : 0,
+                  update.wall_points_dropped);
+    }
+    if (o.print_keys && update.new_key) {
+      // Forward error: the horizontal estimate's plan distance since the start minus the true one.
+      std::printf("key %10.2f %+10.4f %+10.4f %+10.4f\n", plan.x_m, error_z_m, 1e3 * error_pitch_rad,
+                  (T_map_base.x_m - first_h_x_m) - (plan.x_m - x0_m));
+    }
     if (s_m >= next_print_m) {
       std::printf("%10.1f %10.3f %+10.3f %+12.3f\n", plan.x_m, truth.z_m, error_z_m, 1e3 * error_pitch_rad);
       next_print_m += 25.0;

@@ -102,13 +102,17 @@ TEST_CASE("The wall-grazing filter matters when the vehicle weaves up a grade") 
   vs_testing::RampSpec spec;
   spec.grade_m = 60.0;
   const sim::World world = vs_testing::RampWorld(spec);
-  const DriveResult with = DriveRamp(world, -5.0, 60.0, 0.0134, 3.0, 58.0, 7, 0.3, true, 0.5);
-  const DriveResult without = DriveRamp(world, -5.0, 60.0, 0.0134, 3.0, 58.0, 7, 0.3, false, 0.5);
+  // Driven from -5 m to 25 m of the 60 m grade (30 m, 2240 scans a run; it was -5 to 60 m, 65 m:
+  // the CI's slowest test, 980 s in Debug). The far part of the grade stays in view.
+  const DriveResult with = DriveRamp(world, -5.0, 25.0, 0.0134, 3.0, 23.0, 7, 0.3, true, 0.5);
+  const DriveResult without = DriveRamp(world, -5.0, 25.0, 0.0134, 3.0, 23.0, 7, 0.3, false, 0.5);
   CHECK(with.stats.wall_filtered_scans > 1000);
   CHECK(without.stats.wall_filtered_scans == 0);
-  // 1 m/s at 75 Hz, seed 7: -0.011 m with the filter, +0.114 m without.
+  // 1 m/s at 75 Hz, seed 7, to x = 25 m: +0.002 m with the filter (1378 scans filtered), +0.037 m
+  // without (to x = 60 m: +0.002 m and +0.116 m).
   CHECK(std::abs(with.z_error_end_m) < 0.05);
   CHECK(std::abs(without.z_error_end_m) > 3.0 * std::abs(with.z_error_end_m));
+  CHECK(std::abs(without.z_error_end_m) > 0.02);  // the filter's effect is not a rounding of two small numbers
 }
 
 TEST_CASE("On a flat floor, standing still, the pose stays the identity") {
@@ -160,6 +164,44 @@ TEST_CASE("A known pitch and height step between two noise-free scans is recover
   CHECK(m.T_ref_scan.x_m == Approx(T_a_b.translation().x()).margin(1e-3));
   CHECK(m.T_ref_scan.y_m == Approx(T_a_b.translation().z()).margin(1e-4));
   CHECK(m.T_ref_scan.yaw_rad == Approx(0.0).margin(1e-5));
+}
+
+// The joint match (VerticalSlamParams::key_references > 1): an earlier scan brought into the
+// reference's frame by the true pose pulls the match to the same truth; a reference given twice
+// changes nothing but the weights' scale.
+TEST_CASE("A scan matched against two references at once recovers the true step") {
+  vs_testing::RampSpec spec;
+  const sim::World world = vs_testing::RampWorld(spec);
+  sim::LaserParams exact;
+  exact.range_sigma_m = 0.0;
+  sim::Rng rng(1);
+  const vs_testing::Reading a = vs_testing::Sense(world, Pose2{10.0, 0.0, 0.0}, exact, rng);
+  const vs_testing::Reading earlier = vs_testing::Sense(world, Pose2{6.0, 0.0, 0.0}, exact, rng);
+  const vs_testing::Reading b = vs_testing::Sense(world, Pose2{10.4, 0.0, 0.0}, exact, rng);
+  const Eigen::Isometry3d T_a_b = a.T_world_base.inverse() * b.T_world_base;
+  const Eigen::Isometry3d T_a_e = a.T_world_base.inverse() * earlier.T_world_base;
+  PlaneScan e_in_a;
+  const PlaneScan e = ToPlane(earlier.vertical);
+  for (const Eigen::Vector2d& p : e.points.points_m) {
+    const Eigen::Vector3d q = T_a_e * Eigen::Vector3d(p.x(), 0.0, p.y());
+    e_in_a.points.points_m.emplace_back(q.x(), q.z());
+  }
+  const Eigen::Vector3d o = T_a_e * Eigen::Vector3d(e.origin_m.x(), 0.0, e.origin_m.y());
+  e_in_a.origin_m = Eigen::Vector2d(o.x(), o.z());
+  const Pose2 guess{T_a_b.translation().x(), 0.03, 0.01};
+  const PlaneMatchResult joint = MatchPlaneScansJoint({ToPlane(a.vertical), e_in_a}, ToPlane(b.vertical), guess,
+                                                      PlaneMatchParams{});
+  REQUIRE(joint.ok());
+  CHECK(joint.T_ref_scan.x_m == Approx(T_a_b.translation().x()).margin(1e-3));
+  CHECK(joint.T_ref_scan.y_m == Approx(T_a_b.translation().z()).margin(1e-4));
+  CHECK(joint.T_ref_scan.yaw_rad == Approx(0.0).margin(1e-5));
+  const PlaneMatchResult single = MatchPlaneScans(ToPlane(a.vertical), ToPlane(b.vertical), guess, PlaneMatchParams{});
+  const PlaneMatchResult twice =
+      MatchPlaneScansJoint({ToPlane(a.vertical), ToPlane(a.vertical)}, ToPlane(b.vertical), guess, PlaneMatchParams{});
+  REQUIRE(single.ok());
+  REQUIRE(twice.ok());
+  CHECK(twice.T_ref_scan.y_m == Approx(single.T_ref_scan.y_m).margin(1e-9));
+  CHECK(twice.T_ref_scan.yaw_rad == Approx(single.T_ref_scan.yaw_rad).margin(1e-9));
 }
 
 // The wall-grazing filter's detection: a vehicle yawed 0.17 rad towards the left wall of a
@@ -341,6 +383,10 @@ TEST_CASE("Params are validated") {
   params = VerticalSlamParams{};
   params.matcher.guess_u_sigma_m = 0.0;
   CHECK_FALSE(params.IsValid(&why));
+  params = VerticalSlamParams{};
+  params.key_references = 0;
+  CHECK_FALSE(params.IsValid(&why));
+  CHECK(why.find("key_references") != std::string::npos);
 }
 
 }  // namespace
