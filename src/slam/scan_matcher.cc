@@ -24,6 +24,10 @@ struct ScanReferenceModel {
   PointKdTree tree;
   std::vector<Eigen::Vector2d> normals;  // unit normal, or zero where no line fits
   std::vector<unsigned char> isolated;   // 1: too few neighbours to be matched at all
+  // Per point, a lower bound on the squared distance to the nearest other reference point
+  // (0 for a duplicate): a query closer to the point than half of that has it as its
+  // nearest, with no search (triangle inequality; BuildSystem).
+  std::vector<double> other2_m2;
   // The fields the normals were computed with.
   std::int64_t normal_neighbors = 0;
   double normal_radius_m = 0.0;
@@ -36,7 +40,7 @@ using ReferenceModel = ScanReferenceModel;
 
 // The unit normal of the line through the neighbours of reference point `index`; zero if
 // they do not lie on a line (a corner); NaN if there are fewer than three (isolated).
-Eigen::Vector2d LineNormal(const ReferenceModel& model, int index, const ScanMatchParams& p) {
+Eigen::Vector2d LineNormal(const ReferenceModel& model, int index, const ScanMatchParams& p, double* other2_m2) {
   PointNeighbor neighbors[PointKdTree::kMaxK];
   const int k = static_cast<int>(std::min<std::int64_t>(p.normal_neighbors, PointKdTree::kMaxK));
   // Hints: the points next to it in the cloud's order, neighbouring beams of one scan.
@@ -46,6 +50,15 @@ Eigen::Vector2d LineNormal(const ReferenceModel& model, int index, const ScanMat
   for (int h = 0; h < hint_count; ++h) hints[h] = first + h;
   const int count = model.tree.KNearest(model.cloud.points_m[index], k, p.normal_radius_m * p.normal_radius_m,
                                         hints, hint_count, neighbors);
+  // The nearest other point is the first other in the list; with none there, it lies
+  // beyond the search radius (the list holds every point within it when not full).
+  *other2_m2 = p.normal_radius_m * p.normal_radius_m;
+  for (int i = 0; i < count; ++i) {
+    if (neighbors[i].index != index) {
+      *other2_m2 = std::min(*other2_m2, neighbors[i].distance2_m2);
+      break;
+    }
+  }
   if (count < 3) return Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
   Eigen::Vector2d mean_m = Eigen::Vector2d::Zero();
   for (int i = 0; i < count; ++i) mean_m += model.cloud.points_m[neighbors[i].index];
@@ -67,8 +80,9 @@ Eigen::Vector2d LineNormal(const ReferenceModel& model, int index, const ScanMat
 void ComputeNormals(const ScanMatchParams& params, ReferenceModel* model) {
   model->normals.resize(model->cloud.points_m.size());
   model->isolated.resize(model->cloud.points_m.size());
+  model->other2_m2.resize(model->cloud.points_m.size());
   for (int i = 0; i < model->cloud.size(); ++i) {
-    const Eigen::Vector2d normal = LineNormal(*model, i, params);
+    const Eigen::Vector2d normal = LineNormal(*model, i, params, &model->other2_m2[i]);
     // An isolated point is a sparse sample (a far wall at grazing incidence): the scan's
     // closest point to it is a different sample, so a point-to-point pull there is
     // spurious -- in a featureless corridor it would invent a constraint along the axis.
@@ -88,6 +102,24 @@ struct NormalSystem {
   std::vector<int> matched;  // reference index per scan point, -1 if unmatched
 };
 
+// The closest reference point to q within sqrt(bound2_m2), as model.tree.Nearest gives it.
+// `hint` (in/out) is the closest point of the previous iteration. If q is within half the
+// distance from the hint to its nearest other point, the hint is strictly the closest --
+// any other point is farther by the triangle inequality -- and no search is needed; the
+// factor 1 + 1e-6 keeps round-off (1e-16 relative) from deciding. The hint survives a
+// bound it is beyond, for the next iteration.
+PointNeighbor NearestFromHint(const ReferenceModel& model, const Eigen::Vector2d& q, double bound2_m2, int* hint) {
+  if (*hint >= 0) {
+    const double d2_m2 = (model.cloud.points_m[*hint] - q).squaredNorm();
+    if (4.0 * d2_m2 * (1.0 + 1e-6) < model.other2_m2[*hint]) {
+      return d2_m2 <= bound2_m2 ? PointNeighbor{*hint, d2_m2} : PointNeighbor{};
+    }
+  }
+  const PointNeighbor nn = model.tree.Nearest(q, bound2_m2, *hint);
+  *hint = nn.index;
+  return nn;
+}
+
 // `nearest` holds each scan point's closest reference point of the previous iteration (-1:
 // none) as the search's hint, and returns this iteration's: the pose moves little between
 // iterations, so the old closest point is usually still the closest or near it.
@@ -103,8 +135,7 @@ NormalSystem BuildSystem(const ReferenceModel& model, const PointCloud2& scan, c
   for (std::size_t i = 0; i < scan.points_m.size(); ++i) {
     const Eigen::Vector2d& p = scan.points_m[i];
     const Eigen::Vector2d q = R * p + t;
-    const PointNeighbor nn = model.tree.Nearest(q, query_m * query_m, (*nearest)[i]);
-    (*nearest)[i] = nn.index;
+    const PointNeighbor nn = NearestFromHint(model, q, query_m * query_m, &(*nearest)[i]);
     if (nn.index < 0) continue;
     if (nn.distance2_m2 <= params.inlier_distance_m * params.inlier_distance_m) ++system.inliers;
     if (nn.distance2_m2 > gate_m * gate_m || model.isolated[nn.index] != 0) continue;
