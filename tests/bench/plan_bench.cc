@@ -5,6 +5,13 @@
 // at 2.5 m (~120 k points); the plan runs from x = -8.5 m to x = +8.5 m on the centre line.
 // Per-cycle times (thread CPU and wall) are kept for every iteration; p50/p99/max are
 // reported as counters (milliseconds).
+// Heap regimes (docs/notes-plan-speed.md): each repetition frees its 20 MB workspace at the
+// end, which raises glibc's dynamic mmap / trim thresholds, so from the second repetition on
+// the per-cycle arrays (terrain grid, C-space layers, ~8 MB) are reused from the heap. The
+// first repetition is the regime of a process that keeps its workspace (the navigator): the
+// freed heap top is trimmed after every cycle and faulted back in by the next. Run with
+// GLIBC_TUNABLES=glibc.malloc.trim_threshold=268435456:glibc.malloc.mmap_threshold=33554432
+// to see every repetition without those faults.
 //   ninja -C build-nav plan_bench && taskset -c 1 build-nav/tests/plan_bench
 #include <benchmark/benchmark.h>
 
