@@ -210,6 +210,7 @@ struct IcpRun {
   NormalSystem system;  // of the last iteration
   Degeneracy degeneracy;
   std::string failure;
+  std::vector<int> nearest;  // closest reference point per scan point (hints for a rerun)
 };
 
 // The prior's pull at T: d = Between(guess, T) as (dx_m, dy_m, dyaw_rad); the cost
@@ -236,15 +237,23 @@ NormalSystem WithPrior(const NormalSystem& system, const Pose2& T, const Prior& 
 // Consecutive steps below dither_step_m that make a run "settled" at iterations_max.
 constexpr int kDitherRuns = 3;
 
+// `hints`: closest points from a run that ended at `start` (or empty); they only speed up
+// the searches, never change their answers.
 IcpRun RunIcp(const ReferenceModel& model, const PointCloud2& scan, const Pose2& start,
-              double L_m, const Prior& prior, const ScanMatchParams& params) {
+              double L_m, const Prior& prior, const ScanMatchParams& params,
+              const std::vector<int>& hints = {}) {
   IcpRun run;
   run.T_ref_scan = start;
   double gate_m = params.correspondence_m_max;
   std::vector<int> matched_1, matched_2;  // correspondences one and two iterations back
   int dither_run = 0;  // consecutive steps below dither_step_m with the gate (nearly) settled
   bool dither_ok = false;
-  std::vector<int> nearest(scan.points_m.size(), -1);  // closest points, the next search's hints
+  std::vector<int>& nearest = run.nearest;  // closest points, the next search's hints
+  if (hints.size() == scan.points_m.size()) {
+    nearest = hints;
+  } else {
+    nearest.assign(scan.points_m.size(), -1);
+  }
   for (int it = 0; it < params.iterations_max; ++it) {
     run.iterations = it + 1;
     run.system = BuildSystem(model, scan, run.T_ref_scan, gate_m, params, &nearest);
@@ -503,7 +512,7 @@ ScanMatchResult MatchScansWithPrior(const ScanReference& reference, const PointC
     const Pose2 d = Between(guess, run.T_ref_scan);
     const Eigen::Vector3d d_vec(d.x_m, d.y_m, d.yaw_rad);
     if (d_vec.dot(prior.information * d_vec) <= params.prior_chi2_max) {
-      IcpRun with_prior = RunIcp(model, scan_clean, run.T_ref_scan, L_m, prior, params);
+      IcpRun with_prior = RunIcp(model, scan_clean, run.T_ref_scan, L_m, prior, params, run.nearest);
       if (with_prior.failure.empty()) {
         run = std::move(with_prior);
         prior_used = true;
