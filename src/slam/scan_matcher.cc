@@ -15,22 +15,50 @@
 namespace adit {
 namespace {
 
+}  // namespace
+
 // Step 2: the reference with its closest-point index and line normals.
-struct ReferenceModel {
-  explicit ReferenceModel(const PointCloud2& cloud) : cloud(cloud), tree(cloud.points_m) {}
-  const PointCloud2& cloud;
+struct ScanReferenceModel {
+  explicit ScanReferenceModel(PointCloud2 finite) : cloud(std::move(finite)), tree(cloud.points_m) {}
+  PointCloud2 cloud;                     // the finite points (step 1)
   PointKdTree tree;
   std::vector<Eigen::Vector2d> normals;  // unit normal, or zero where no line fits
   std::vector<unsigned char> isolated;   // 1: too few neighbours to be matched at all
+  // Per point, a lower bound on the squared distance to the nearest other reference point
+  // (0 for a duplicate): a query closer to the point than half of that has it as its
+  // nearest, with no search (triangle inequality; BuildSystem).
+  std::vector<double> other2_m2;
+  // The fields the normals were computed with.
+  std::int64_t normal_neighbors = 0;
+  double normal_radius_m = 0.0;
+  double line_ratio_max = 0.0;
 };
+
+namespace {
+
+using ReferenceModel = ScanReferenceModel;
 
 // The unit normal of the line through the neighbours of reference point `index`; zero if
 // they do not lie on a line (a corner); NaN if there are fewer than three (isolated).
-Eigen::Vector2d LineNormal(const ReferenceModel& model, int index, const ScanMatchParams& p) {
+Eigen::Vector2d LineNormal(const ReferenceModel& model, int index, const ScanMatchParams& p, double* other2_m2) {
   PointNeighbor neighbors[PointKdTree::kMaxK];
   const int k = static_cast<int>(std::min<std::int64_t>(p.normal_neighbors, PointKdTree::kMaxK));
-  const int count = model.tree.KNearest(model.cloud.points_m[index], k,
-                                        p.normal_radius_m * p.normal_radius_m, neighbors);
+  // Hints: the points next to it in the cloud's order, neighbouring beams of one scan.
+  int hints[PointKdTree::kMaxK];
+  const int first = std::max(0, index - k / 2);
+  const int hint_count = std::min(k, model.cloud.size() - first);
+  for (int h = 0; h < hint_count; ++h) hints[h] = first + h;
+  const int count = model.tree.KNearest(model.cloud.points_m[index], k, p.normal_radius_m * p.normal_radius_m,
+                                        hints, hint_count, neighbors);
+  // The nearest other point is the first other in the list; with none there, it lies
+  // beyond the search radius (the list holds every point within it when not full).
+  *other2_m2 = p.normal_radius_m * p.normal_radius_m;
+  for (int i = 0; i < count; ++i) {
+    if (neighbors[i].index != index) {
+      *other2_m2 = std::min(*other2_m2, neighbors[i].distance2_m2);
+      break;
+    }
+  }
   if (count < 3) return Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
   Eigen::Vector2d mean_m = Eigen::Vector2d::Zero();
   for (int i = 0; i < count; ++i) mean_m += model.cloud.points_m[neighbors[i].index];
@@ -52,8 +80,9 @@ Eigen::Vector2d LineNormal(const ReferenceModel& model, int index, const ScanMat
 void ComputeNormals(const ScanMatchParams& params, ReferenceModel* model) {
   model->normals.resize(model->cloud.points_m.size());
   model->isolated.resize(model->cloud.points_m.size());
+  model->other2_m2.resize(model->cloud.points_m.size());
   for (int i = 0; i < model->cloud.size(); ++i) {
-    const Eigen::Vector2d normal = LineNormal(*model, i, params);
+    const Eigen::Vector2d normal = LineNormal(*model, i, params, &model->other2_m2[i]);
     // An isolated point is a sparse sample (a far wall at grazing incidence): the scan's
     // closest point to it is a different sample, so a point-to-point pull there is
     // spurious -- in a featureless corridor it would invent a constraint along the axis.
@@ -73,8 +102,29 @@ struct NormalSystem {
   std::vector<int> matched;  // reference index per scan point, -1 if unmatched
 };
 
+// The closest reference point to q within sqrt(bound2_m2), as model.tree.Nearest gives it.
+// `hint` (in/out) is the closest point of the previous iteration. If q is within half the
+// distance from the hint to its nearest other point, the hint is strictly the closest --
+// any other point is farther by the triangle inequality -- and no search is needed; the
+// factor 1 + 1e-6 keeps round-off (1e-16 relative) from deciding. The hint survives a
+// bound it is beyond, for the next iteration.
+PointNeighbor NearestFromHint(const ReferenceModel& model, const Eigen::Vector2d& q, double bound2_m2, int* hint) {
+  if (*hint >= 0) {
+    const double d2_m2 = (model.cloud.points_m[*hint] - q).squaredNorm();
+    if (4.0 * d2_m2 * (1.0 + 1e-6) < model.other2_m2[*hint]) {
+      return d2_m2 <= bound2_m2 ? PointNeighbor{*hint, d2_m2} : PointNeighbor{};
+    }
+  }
+  const PointNeighbor nn = model.tree.Nearest(q, bound2_m2, *hint);
+  *hint = nn.index;
+  return nn;
+}
+
+// `nearest` holds each scan point's closest reference point of the previous iteration (-1:
+// none) as the search's hint, and returns this iteration's: the pose moves little between
+// iterations, so the old closest point is usually still the closest or near it.
 NormalSystem BuildSystem(const ReferenceModel& model, const PointCloud2& scan, const Pose2& T,
-                         double gate_m, const ScanMatchParams& params) {
+                         double gate_m, const ScanMatchParams& params, std::vector<int>* nearest) {
   NormalSystem system;
   const double c = std::cos(T.yaw_rad);
   const double s = std::sin(T.yaw_rad);
@@ -85,7 +135,7 @@ NormalSystem BuildSystem(const ReferenceModel& model, const PointCloud2& scan, c
   for (std::size_t i = 0; i < scan.points_m.size(); ++i) {
     const Eigen::Vector2d& p = scan.points_m[i];
     const Eigen::Vector2d q = R * p + t;
-    const PointNeighbor nn = model.tree.Nearest(q, query_m * query_m);
+    const PointNeighbor nn = NearestFromHint(model, q, query_m * query_m, &(*nearest)[i]);
     if (nn.index < 0) continue;
     if (nn.distance2_m2 <= params.inlier_distance_m * params.inlier_distance_m) ++system.inliers;
     if (nn.distance2_m2 > gate_m * gate_m || model.isolated[nn.index] != 0) continue;
@@ -160,6 +210,7 @@ struct IcpRun {
   NormalSystem system;  // of the last iteration
   Degeneracy degeneracy;
   std::string failure;
+  std::vector<int> nearest;  // closest reference point per scan point (hints for a rerun)
 };
 
 // The prior's pull at T: d = Between(guess, T) as (dx_m, dy_m, dyaw_rad); the cost
@@ -186,17 +237,26 @@ NormalSystem WithPrior(const NormalSystem& system, const Pose2& T, const Prior& 
 // Consecutive steps below dither_step_m that make a run "settled" at iterations_max.
 constexpr int kDitherRuns = 3;
 
+// `hints`: closest points from a run that ended at `start` (or empty); they only speed up
+// the searches, never change their answers.
 IcpRun RunIcp(const ReferenceModel& model, const PointCloud2& scan, const Pose2& start,
-              double L_m, const Prior& prior, const ScanMatchParams& params) {
+              double L_m, const Prior& prior, const ScanMatchParams& params,
+              const std::vector<int>& hints = {}) {
   IcpRun run;
   run.T_ref_scan = start;
   double gate_m = params.correspondence_m_max;
   std::vector<int> matched_1, matched_2;  // correspondences one and two iterations back
   int dither_run = 0;  // consecutive steps below dither_step_m with the gate (nearly) settled
   bool dither_ok = false;
+  std::vector<int>& nearest = run.nearest;  // closest points, the next search's hints
+  if (hints.size() == scan.points_m.size()) {
+    nearest = hints;
+  } else {
+    nearest.assign(scan.points_m.size(), -1);
+  }
   for (int it = 0; it < params.iterations_max; ++it) {
     run.iterations = it + 1;
-    run.system = BuildSystem(model, scan, run.T_ref_scan, gate_m, params);
+    run.system = BuildSystem(model, scan, run.T_ref_scan, gate_m, params, &nearest);
     if (run.system.matches < params.points_min) {
       run.failure = "only " + std::to_string(run.system.matches) + " of " +
                     std::to_string(scan.size()) + " scan points have a reference point within " +
@@ -373,6 +433,19 @@ bool ScanMatchParams::IsValid(std::string* why) const {
   return correlative.IsValid(why);
 }
 
+ScanReference::ScanReference(const PointCloud2& reference, const ScanMatchParams& params)
+    : model_(std::make_unique<ScanReferenceModel>(FinitePoints(reference))) {
+  ADIT_CHECK(params.IsValid(nullptr));
+  model_->normal_neighbors = params.normal_neighbors;
+  model_->normal_radius_m = params.normal_radius_m;
+  model_->line_ratio_max = params.line_ratio_max;
+  ComputeNormals(params, model_.get());
+}
+
+ScanReference::~ScanReference() = default;
+ScanReference::ScanReference(ScanReference&&) noexcept = default;
+ScanReference& ScanReference::operator=(ScanReference&&) noexcept = default;
+
 ScanMatchResult MatchScans(const PointCloud2& reference, const PointCloud2& scan,
                            const Pose2& T_ref_scan_guess, const ScanMatchParams& params) {
   return MatchScansWithPrior(reference, scan, T_ref_scan_guess, Eigen::Matrix3d::Zero(), params);
@@ -382,12 +455,22 @@ ScanMatchResult MatchScansWithPrior(const PointCloud2& reference, const PointClo
                                     const Pose2& T_ref_scan_guess, const Eigen::Matrix3d& prior_information,
                                     const ScanMatchParams& params) {
   ADIT_CHECK(params.IsValid(nullptr));
+  return MatchScansWithPrior(ScanReference(reference, params), scan, T_ref_scan_guess, prior_information, params);
+}
+
+ScanMatchResult MatchScansWithPrior(const ScanReference& reference, const PointCloud2& scan,
+                                    const Pose2& T_ref_scan_guess, const Eigen::Matrix3d& prior_information,
+                                    const ScanMatchParams& params) {
+  ADIT_CHECK(params.IsValid(nullptr));
+  const ReferenceModel& model = reference.model();
+  ADIT_CHECK(model.normal_neighbors == params.normal_neighbors && model.normal_radius_m == params.normal_radius_m &&
+             model.line_ratio_max == params.line_ratio_max);
   const Pose2& guess = T_ref_scan_guess;
   if (!std::isfinite(guess.x_m) || !std::isfinite(guess.y_m) || !std::isfinite(guess.yaw_rad)) {
     return Failure(guess, "the guess is not finite");
   }
   const PointCloud2 scan_clean = FinitePoints(scan);  // step 1
-  const PointCloud2 reference_clean = FinitePoints(reference);
+  const PointCloud2& reference_clean = model.cloud;
   if (scan_clean.size() < params.points_min || reference_clean.size() < params.points_min) {
     return Failure(guess, "too few points: scan " + std::to_string(scan_clean.size()) +
                               ", reference " + std::to_string(reference_clean.size()) +
@@ -398,8 +481,6 @@ ScanMatchResult MatchScansWithPrior(const PointCloud2& reference, const PointClo
   prior.guess = guess;
   prior.information = 0.5 * (prior_information + prior_information.transpose());
   prior.active = !prior.information.isZero(0.0);
-  ReferenceModel model(reference_clean);  // step 2
-  ComputeNormals(params, &model);
   const double L_m = RotationLength(scan_clean, params);
   Pose2 start = guess;  // step 3
   bool searched = false;
@@ -431,7 +512,7 @@ ScanMatchResult MatchScansWithPrior(const PointCloud2& reference, const PointClo
     const Pose2 d = Between(guess, run.T_ref_scan);
     const Eigen::Vector3d d_vec(d.x_m, d.y_m, d.yaw_rad);
     if (d_vec.dot(prior.information * d_vec) <= params.prior_chi2_max) {
-      IcpRun with_prior = RunIcp(model, scan_clean, run.T_ref_scan, L_m, prior, params);
+      IcpRun with_prior = RunIcp(model, scan_clean, run.T_ref_scan, L_m, prior, params, run.nearest);
       if (with_prior.failure.empty()) {
         run = std::move(with_prior);
         prior_used = true;
