@@ -55,6 +55,8 @@ bool VerticalFilterParams::IsValid(std::string* why) const {
   if (!(wall_margin_m >= 0.0 && wall_margin_m <= 10.0)) return fail("wall_margin_m must be in [0, 10]");
   if (!(crossing_gap_m_max > 0.0)) return fail("crossing_gap_m_max must be > 0");
   if (!(crossing_gap_ratio >= 0.0)) return fail("crossing_gap_ratio must be >= 0");
+  if (!(across_gap_ratio >= 0.0)) return fail("across_gap_ratio must be >= 0");
+  if (!(extrapolate_wall_ratio >= 1.0)) return fail("extrapolate_wall_ratio must be >= 1");
   if (!(wall_fit_radius_m > 0.0)) return fail("wall_fit_radius_m must be > 0");
   if (!(surface_slope_max > 0.0)) return fail("surface_slope_max must be > 0");
   if (!(surface_gap_m_max > 0.0)) return fail("surface_gap_m_max must be > 0");
@@ -92,6 +94,48 @@ bool IsLevelMount(const MountPose& T_base_sensor, std::string* why) {
   return false;
 }
 
+// No return pair straddles the plane's trace: the side walls ahead were out of range or their
+// returns cut (the floor-hit filter drops everything beyond the line where the horizontal
+// plane meets floor or roof, ~20 m ahead on a grade). The vertical laser still sees the wall
+// its plane runs into. Each side's wall is extended from its two farthest returns (beam
+// neighbours, the same side of the trace); the nearest extension that meets the trace ahead,
+// within extrapolate_wall_ratio x the farther return's x, is the crossing.
+namespace {
+WallCrossing ExtrapolatedCrossing(const PointCloud2& horizontal_base, double plane_y_m,
+                                  const VerticalFilterParams& params) {
+  WallCrossing crossing;
+  const auto& p = horizontal_base.points_m;
+  for (const int side : {-1, 1}) {
+    std::size_t far = p.size();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const bool on_side = side > 0 ? p[i].y() > plane_y_m : p[i].y() < plane_y_m;
+      if (on_side && p[i].x() > 0.0 && (far == p.size() || p[i].x() > p[far].x())) far = i;
+    }
+    if (far == p.size()) continue;
+    // Its beam neighbour towards this side (nearer along the wall), on the same side.
+    for (const std::size_t near : {far - 1, far + 1}) {
+      if (far == 0 && near == far - 1) continue;
+      if (near >= p.size()) continue;
+      const bool on_side = side > 0 ? p[near].y() > plane_y_m : p[near].y() < plane_y_m;
+      const Eigen::Vector2d step = p[far] - p[near];
+      if (!on_side || !(step.x() > 0.0) ||
+          step.norm() > std::max(params.crossing_gap_m_max, params.crossing_gap_ratio * p[far].norm())) {
+        continue;
+      }
+      const double da = p[far].y() - plane_y_m;
+      if ((da > 0.0) == (step.y() > 0.0) || step.y() == 0.0) continue;  // runs away from the trace
+      const double u_m = p[far].x() - da * step.x() / step.y();
+      if (u_m > params.extrapolate_wall_ratio * p[far].x() || u_m >= crossing.forward_m) continue;
+      crossing.found = true;
+      crossing.forward_m = u_m;
+      crossing.incidence_rad = std::atan2(std::abs(step.y()), std::abs(step.x()));
+      crossing.grazed = crossing.incidence_rad < params.wall_incidence_rad_min;
+    }
+  }
+  return crossing;
+}
+}  // namespace
+
 WallCrossing FindWallCrossing(const PointCloud2& horizontal_base, double plane_y_m,
                               const VerticalFilterParams& params) {
   WallCrossing crossing;
@@ -103,7 +147,17 @@ WallCrossing FindWallCrossing(const PointCloud2& horizontal_base, double plane_y
     // At grazing incidence neighbouring returns on one wall are far apart (1 degree beams
     // at 20 m and 5 degrees: 4 m), so the gap allowed grows with the range.
     const double gap_m = std::max(params.crossing_gap_m_max, params.crossing_gap_ratio * p[i].norm());
-    if ((p[i + 1] - p[i]).norm() > gap_m) continue;
+    const Eigen::Vector2d step = p[i + 1] - p[i];
+    if (step.norm() > gap_m) continue;
+    // A chord across the plane's trace that is much longer than a beam step on a face there
+    // spans a gap between two surfaces (the last return on one side wall and the first on the
+    // other, or floor hits the floor-hit filter removed): no wall lies on it. Taken as a face
+    // square on, it hid the grazed side wall behind it from the filter, and the side wall's
+    // returns biased the pitch nose up while weaving (docs/notes-volumetric.md, session h22).
+    if (std::abs(step.y()) > std::tan(params.wall_incidence_rad_min) * std::abs(step.x()) &&
+        step.norm() > std::max(params.crossing_gap_m_max, params.across_gap_ratio * p[i].norm())) {
+      continue;
+    }
     const double f = da / (da - db);
     const Eigen::Vector2d x = p[i] + f * (p[i + 1] - p[i]);
     if (x.x() <= 0.0 || x.x() >= crossing.forward_m) continue;
@@ -112,7 +166,7 @@ WallCrossing FindWallCrossing(const PointCloud2& horizontal_base, double plane_y
     at = x;
     chord = (p[i + 1] - p[i]).normalized();
   }
-  if (!crossing.found) return crossing;
+  if (!crossing.found) return ExtrapolatedCrossing(horizontal_base, plane_y_m, params);
   const Eigen::Vector2d d = WallDirection(horizontal_base, at, params.wall_fit_radius_m, chord);  // step 2
   crossing.incidence_rad = std::atan2(std::abs(d.y()), std::abs(d.x()));
   crossing.grazed = crossing.incidence_rad < params.wall_incidence_rad_min;  // step 3

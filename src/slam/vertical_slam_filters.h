@@ -51,6 +51,8 @@ struct VerticalFilterParams {
   double wall_margin_m = 0.3;              // drop this far before the crossing (noise, wall roughness)
   double crossing_gap_m_max = 1.0;         // neighbours farther apart straddle a gap, not a wall...
   double crossing_gap_ratio = 0.5;         // ... unless within this fraction of their range (grazing)
+  double across_gap_ratio = 0.05;          // a chord across the plane longer than this x range (and 1 m): a gap
+  double extrapolate_wall_ratio = 4.0;     // a side wall extended to the trace at most to this x its last return
   double wall_fit_radius_m = 1.5;          // horizontal returns fitting the wall's direction
   bool floor_filter = true;                // drop horizontal returns that hit floor or roof
   double surface_slope_max = 0.5;          // |dw/du| of floor or roof (27 deg); steeper is a face
@@ -66,6 +68,8 @@ struct VerticalFilterParams {
     v.Field("wall_margin_m", wall_margin_m, "m", "vertical returns dropped this far before the wall");
     v.Field("crossing_gap_m_max", crossing_gap_m_max, "m", "horizontal neighbours farther apart straddle a gap");
     v.Field("crossing_gap_ratio", crossing_gap_ratio, "", "... unless closer than this fraction of their range");
+    v.Field("across_gap_ratio", across_gap_ratio, "", "a chord across the plane longer than this x range: a gap");
+    v.Field("extrapolate_wall_ratio", extrapolate_wall_ratio, "", "farthest wall extension, x the last return's x");
     v.Field("wall_fit_radius_m", wall_fit_radius_m, "m", "returns fitting the grazed wall's direction");
     v.Field("floor_filter", floor_filter, "", "drop horizontal returns that hit floor or roof");
     v.Field("surface_slope_max", surface_slope_max, "", "steepest floor or roof; steeper is a face");

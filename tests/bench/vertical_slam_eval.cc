@@ -17,7 +17,7 @@
 //                      [--odo-distance-sigma 0.02] (m/sqrt m): the wheel odometry's noise
 //                      [--key-references 3] [--reference-distance 14] (m): the earlier keys
 //                      a new key is matched against (VerticalSlamParams)
-//                      [--width 4] (m): drift width
+//                      [--width 4] (m): drift width  [--wall-margin 0.3] (m): VerticalFilterParams
 //                      [--scans D] (m): a row per scan over the first D m (plan x, height
 //                      error, pitch error, new key, wall points dropped)
 //                      [--keys]: a row per key scan (plan x, height error m, pitch error mrad,
@@ -54,6 +54,7 @@ struct Options {
   std::uint64_t seed = 1;
   double grade_m = 300.0;
   double grade = 0.05;
+  double wall_margin_m = VerticalFilterParams{}.wall_margin_m;
   double width_m = 4.0;  // drift width (a wide drift keeps the side walls out of the vertical plane)
   double sigma_m = 0.01;
   double key_distance_m = VerticalSlamParams{}.key_distance_m;
@@ -92,6 +93,8 @@ Options Parse(int argc, char** argv) {
       o.width_m = std::atof(next());
     } else if (a == "--scans") {
       o.print_scans_m = std::atof(next());
+    } else if (a == "--wall-margin") {
+      o.wall_margin_m = std::atof(next());
     } else if (a == "--keys") {
       o.print_keys = true;
     } else if (a == "--no-floor-filter") {
@@ -154,6 +157,7 @@ int main(int argc, char** argv) {
   params.key_distance_m = o.key_distance_m;
   params.key_yaw_rad = o.key_yaw_rad;
   params.key_references = o.key_references;
+  params.filters.wall_margin_m = o.wall_margin_m;
   params.reference_distance_m_max = o.reference_distance_m;
   std::string why;
   if (!params.IsValid(&why)) {
@@ -208,8 +212,8 @@ int main(int argc, char** argv) {
     worst_pitch_rad = std::max(worst_pitch_rad, std::abs(error_pitch_rad));
     if (plan.x_m <= spec.grade_m) top_error_m = error_z_m;
     if (o.print_scans_m > 0.0 && s_m < o.print_scans_m) {
-      std::printf("scan %10.4f %+10.4f %+10.4f %d %d\n", plan.x_m, error_z_m, 1e3 * error_pitch_rad, update.new_key ? 1 : 0,
-                  update.wall_points_dropped);
+      std::printf("scan %10.4f %+10.4f %+10.4f %d %d %d %.2f %d\n", plan.x_m, error_z_m, 1e3 * error_pitch_rad, update.new_key ? 1 : 0,
+                  update.wall_points_dropped, update.wall.grazed ? 1 : 0, update.wall.found ? update.wall.forward_m : -1.0, update.points);
     }
     if (o.print_keys && update.new_key) {
       // Forward error: the horizontal estimate's plan distance since the start minus the true one.

@@ -204,6 +204,24 @@ TEST_CASE("A scan matched against two references at once recovers the true step"
   CHECK(twice.T_ref_scan.yaw_rad == Approx(single.T_ref_scan.yaw_rad).margin(1e-9));
 }
 
+// The side walls' returns beyond ~20 m cut (as the floor-hit filter does on a grade), the
+// plane yawed 0.06 rad towards the left wall: no return pair straddles its trace, yet the
+// vertical laser sees the wall ~33 m ahead. The left wall's last returns are extended to it;
+// the right wall runs away from the trace. Before session h22 nothing was found here and the
+// wall's vertical returns biased the pitch while weaving (docs/notes-volumetric.md).
+TEST_CASE("The wall-grazing filter extends a cut side wall to the plane") {
+  const sim::World world = vs_testing::BendWorld(80.0, 0.0, 0.0);
+  sim::Rng rng(2);
+  const vs_testing::Reading r = vs_testing::Sense(world, Pose2{5.0, 0.0, 0.06}, sim::LaserParams{}, rng);
+  PointCloud2 cut = ScanToPointCloud(r.horizontal, kHorizontalMount);
+  DropBeyond(20.0, &cut);
+  const WallCrossing c = FindWallCrossing(cut, 0.0, VerticalFilterParams{});
+  REQUIRE(c.found);
+  CHECK(c.grazed);
+  CHECK(c.incidence_rad == Approx(0.06).margin(0.02));
+  CHECK(c.forward_m == Approx(2.0 / std::sin(0.06)).margin(5.0));
+}
+
 // The wall-grazing filter's detection: a vehicle yawed 0.17 rad towards the left wall of a
 // straight 4 m drift; the vertical plane meets that wall ~12 m ahead at ~10 degrees.
 TEST_CASE("The wall-grazing filter finds the wall the vertical plane grazes") {
