@@ -30,4 +30,21 @@ Pose2 Pose2::Inverse() const {
 
 Pose2 Between(const Pose2& a, const Pose2& b) { return a.Inverse() * b; }
 
+Pose2 MoveAlongArc(const Pose2& pose, double s, double k) {
+  const double th = pose.yaw_rad, dth = s * k;
+  double fx, fy;  // displacement in the frame of the start heading
+  if (std::abs(dth) < 1e-6) {
+    // Series of sin(dth)/k and (1 - cos(dth))/k: error below 1e-19 m for |dth| < 1e-6.
+    fx = s * (1.0 - dth * dth / 6.0);
+    fy = s * (dth / 2.0 - dth * dth * dth / 24.0);
+  } else {
+    // (1 - cos) written as 2 sin^2(dth/2): no cancellation for small turns.
+    const double half = std::sin(0.5 * dth);
+    fx = std::sin(dth) / k;
+    fy = 2.0 * half * half / k;
+  }
+  return Pose2{pose.x_m + std::cos(th) * fx - std::sin(th) * fy, pose.y_m + std::sin(th) * fx + std::cos(th) * fy,
+               WrapAngle(th + dth)};
+}
+
 }  // namespace adit

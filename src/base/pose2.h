@@ -28,4 +28,9 @@ struct Pose2 {
 // The relative pose of b seen from a: a.Inverse() * b, with the angle wrapped.
 Pose2 Between(const Pose2& a, const Pose2& b);
 
+// Exact arc motion: the pose after distance_m along curvature_inv_m from `pose` (negative
+// distance: reversing along the same arc). Shared by the simulator's vehicle and the core's
+// command odometry, so both integrate a command the same way.
+Pose2 MoveAlongArc(const Pose2& pose, double distance_m, double curvature_inv_m);
+
 }  // namespace adit

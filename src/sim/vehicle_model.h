@@ -122,7 +122,4 @@ class VehicleModel {
   std::int64_t rail_contacts_ = 0;
 };
 
-// Exact arc motion of the body centre: distance s along curvature k from pose.
-Pose2 MoveAlongArc(const Pose2& pose, double distance_m, double curvature_inv_m);
-
 }  // namespace adit::sim
