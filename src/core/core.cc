@@ -1,7 +1,6 @@
 #include "core/core.h"
 
 #include <algorithm>
-
 #include <cmath>
 #include <limits>
 #include <variant>
