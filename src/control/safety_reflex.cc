@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "base/reason_text.h"
 
@@ -31,14 +32,30 @@ Pose2 PoseOnArc(double s_m, double k_inv_m) {
   return Pose2{std::sin(turn_rad) / k_inv_m, (1.0 - std::cos(turn_rad)) / k_inv_m, turn_rad};
 }
 
+// A body pose of step 2 with its heading's cosine and sine, computed once per pose rather
+// than once per return (they were 40 % of a closed-loop run's CPU).
+struct BodyPose {
+  double x_m = 0.0;
+  double y_m = 0.0;
+  double c = 1.0;  // cos(yaw)
+  double s = 0.0;  // sin(yaw)
+  static BodyPose Of(const Pose2& pose) { return {pose.x_m, pose.y_m, std::cos(pose.yaw_rad), std::sin(pose.yaw_rad)}; }
+};
+
 // Distance from p to the body rectangle at `pose` (step 3): > 0 outside, <= 0 on or inside.
-double ClearanceFromBody(const Point2& p, const Pose2& pose, double half_length_m, double half_width_m) {
-  const double c = std::cos(pose.yaw_rad), s = std::sin(pose.yaw_rad);
+// With `bound_m`: when the distance is certainly >= bound_m, returns a value >= bound_m
+// without the square root (hypot(a, b) >= max(a, b) for a, b >= 0, also when rounded), so
+// a caller that only compares with bound_m sees the same answer, and hypot -- 28 % of a
+// run's CPU -- runs only for returns near the body.
+double ClearanceFromBody(const Point2& p, const BodyPose& pose, double half_length_m, double half_width_m,
+                         double bound_m = std::numeric_limits<double>::infinity()) {
   const double dx = p.x_m - pose.x_m, dy = p.y_m - pose.y_m;
-  const double along_m = std::abs(c * dx + s * dy) - half_length_m;
-  const double across_m = std::abs(-s * dx + c * dy) - half_width_m;
+  const double along_m = std::abs(pose.c * dx + pose.s * dy) - half_length_m;
+  const double across_m = std::abs(-pose.s * dx + pose.c * dy) - half_width_m;
   if (along_m <= 0.0 && across_m <= 0.0) return std::max(along_m, across_m);
-  return std::hypot(std::max(along_m, 0.0), std::max(across_m, 0.0));
+  const double outside_along_m = std::max(along_m, 0.0), outside_across_m = std::max(across_m, 0.0);
+  if (std::max(outside_along_m, outside_across_m) >= bound_m) return std::max(outside_along_m, outside_across_m);
+  return std::hypot(outside_along_m, outside_across_m);
 }
 
 }  // namespace
@@ -63,17 +80,32 @@ ReflexResult ApplySafetyReflex(const Command& desired, const std::vector<Point2>
   // two samples, so a wall alongside at a constant distance never fires.
   constexpr double kApproachM = 0.005;
   const int samples = std::max(1, static_cast<int>(std::ceil(result.envelope_length_m / kStepM)));
-  std::vector<Pose2> poses;
+  std::vector<BodyPose> poses;
   poses.reserve(static_cast<std::size_t>(samples));
   for (int i = 1; i <= samples; ++i) {
-    poses.push_back(PoseOnArc(direction * result.envelope_length_m * i / samples, k_inv_m));
+    poses.push_back(BodyPose::Of(PoseOnArc(direction * result.envelope_length_m * i / samples, k_inv_m)));
   }
+  const BodyPose here = BodyPose::Of(Pose2{0.0, 0.0, 0.0});
+  // Every body of step 2 lies within reach_m of the vehicle's centre now: its centre is at
+  // most the farthest sample away, its corners half a diagonal from that. A return farther
+  // than reach_m + side_margin_m (and a micrometre for round-off) cannot come within the
+  // margin of any of them, so it is skipped before any arithmetic per sample -- most of a
+  // scan's returns are walls and faces farther than that.
+  double reach_m = std::hypot(half_length_m, half_width_m);
+  double farthest_m = 0.0;
+  for (const BodyPose& pose : poses) farthest_m = std::max(farthest_m, std::hypot(pose.x_m, pose.y_m));
+  reach_m += farthest_m + params.side_margin_m + 1e-6;
+  const double reach_sq_m2 = reach_m * reach_m;
 
   double first_contact_m = 0.0;  // arc length at which the fired return first intrudes
   for (const Point2& p : points_base) {
-    const double now_m = ClearanceFromBody(p, Pose2{0.0, 0.0, 0.0}, half_length_m, half_width_m);
+    if (p.x_m * p.x_m + p.y_m * p.y_m > reach_sq_m2) continue;
+    const double now_m = ClearanceFromBody(p, here, half_length_m, half_width_m);
+    // Step 4 compares then_m only with this bound (both conditions are "<"), so a value
+    // known to be >= it is as good as the exact one.
+    const double bound_m = std::min(params.side_margin_m, now_m - kApproachM);
     for (int i = 0; i < samples; ++i) {
-      const double then_m = ClearanceFromBody(p, poses[static_cast<std::size_t>(i)], half_length_m, half_width_m);
+      const double then_m = ClearanceFromBody(p, poses[static_cast<std::size_t>(i)], half_length_m, half_width_m, bound_m);
       // Step 4: closer than the margin, and closer than now (a wall alongside is not hit).
       if (!(then_m < params.side_margin_m && then_m < now_m - kApproachM)) continue;
       const double along_m = result.envelope_length_m * (i + 1) / samples;

@@ -110,10 +110,12 @@ void Core::Route(const Frame& frame, Observation* obs, StepOutput* out) {
   } else if (const auto* scan = std::get_if<LaserScan>(&frame.data)) {
     if (horizontal_laser_id_ && scan->sensor_id == *horizontal_laser_id_) {
       last_horizontal_scan_ = *scan;
+      RefreshReflexPoints();
       obs->horizontal_laser_frame = true;
       if (slam_) Localise(*scan, out);
     } else if (rear_laser_id_ && scan->sensor_id == *rear_laser_id_) {
       last_rear_scan_ = *scan;
+      RefreshReflexPoints();
     }
   } else if (const auto* tilt = std::get_if<TiltScan>(&frame.data)) {
     obs->tilt_frame = true;
@@ -351,15 +353,22 @@ void Core::CountReflexStop() {
   }
 }
 
+// The reflex's returns in the base frame: the front laser's, then the rear's. Made when a
+// scan arrives, not in every step's Limit: frames of other sensors (odometry, ticks, tilt
+// lines) come two to three times as often as scans, and remade the same points each time.
+void Core::RefreshReflexPoints() {
+  reflex_points_base_.clear();
+  if (last_horizontal_scan_) reflex_points_base_ = ScanPointsInBase(*last_horizontal_scan_, T_base_horizontal_);
+  if (last_horizontal_scan_ && last_rear_scan_) {
+    const std::vector<Point2> rear = ScanPointsInBase(*last_rear_scan_, T_base_rear_);
+    reflex_points_base_.insert(reflex_points_base_.end(), rear.begin(), rear.end());
+  }
+}
+
 Command Core::Limit(const Command& desired, StepOutput* out) {
   Command command = ClampToVehicle(desired, params_.vehicle);
   if (last_horizontal_scan_ && !command.stop && command.speed_mps != 0.0) {
-    std::vector<Point2> points_base = ScanPointsInBase(*last_horizontal_scan_, T_base_horizontal_);
-    if (last_rear_scan_) {
-      const std::vector<Point2> rear = ScanPointsInBase(*last_rear_scan_, T_base_rear_);
-      points_base.insert(points_base.end(), rear.begin(), rear.end());
-    }
-    const ReflexResult reflex = ApplySafetyReflex(command, points_base, params_.vehicle, params_.reflex);
+    const ReflexResult reflex = ApplySafetyReflex(command, reflex_points_base_, params_.vehicle, params_.reflex);
     if (reflex.fired && !reflex_active_) {
       out->events.push_back(Event{"reflex_stop", reflex.reason});
       reflex_since_us_ = now_us_;

@@ -30,6 +30,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "base/frame.h"
 #include "base/step_output.h"
@@ -60,6 +61,7 @@ class Core {
  private:
   void Route(const Frame& frame, Observation* obs, StepOutput* out);
   void Localise(const LaserScan& scan, StepOutput* out);
+  void RefreshReflexPoints();
   std::optional<Pose2> CurrentPose() const;
   void AfterDecision(const Observation& obs, SupervisorOutput* decision, StepOutput* out);
   void PlanAfterSweep(const Observation& obs, SupervisorOutput* decision, StepOutput* out);
@@ -105,6 +107,7 @@ class Core {
   std::unique_ptr<plan::AStarWorkspace> astar_workspace_;
   std::optional<LaserScan> last_horizontal_scan_;
   std::optional<LaserScan> last_rear_scan_;    // the rear laser's: the reflex's view behind
+  std::vector<Point2> reflex_points_base_;     // both scans' returns, base frame (RefreshReflexPoints)
   bool route_start_reached_ = false;           // retract: the route follower passed the start
   std::optional<double> corridor_width_m_;  // the retract's last two-sided wall measurement
   bool reflex_active_ = false;  // to report reflex stops once, not on every step
