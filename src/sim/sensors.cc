@@ -127,7 +127,7 @@ namespace {
 // angles, and computing them per scan was the largest single cost of a closed-loop run after
 // the reflex (sincos ~19 %, with the core's own). The last few geometries are remembered
 // (front, rear, vertical, tilt): the same doubles in, the same values out, so the scans are
-// bit for bit what they were. Single-threaded, like the rest of the simulator.
+// bit for bit what they were.
 struct BeamTable {
   double angle_min_rad = 0.0;
   double angle_increment_rad = 0.0;
@@ -136,7 +136,7 @@ struct BeamTable {
 };
 
 const BeamTable& BeamCosSin(double angle_min_rad, double angle_increment_rad, std::int64_t beams) {
-  static std::vector<BeamTable> tables;
+  thread_local std::vector<BeamTable> tables;  // per thread: two simulators in two threads share nothing
   for (const BeamTable& t : tables) {
     if (t.angle_min_rad == angle_min_rad && t.angle_increment_rad == angle_increment_rad && t.beams == beams) return t;
   }
