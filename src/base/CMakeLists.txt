@@ -1,4 +1,5 @@
 add_library(adit_base STATIC
+  beam_table.cc
   check.cc
   frame.cc
   pose2.cc

@@ -1,9 +1,10 @@
 #include "control/scan_points.h"
 
 #include <cmath>
-#include <vector>
 
 #include <Eigen/Geometry>
+
+#include "base/beam_table.h"
 
 namespace adit {
 namespace {
@@ -18,37 +19,6 @@ Eigen::Matrix3d Rotation(const MountPose& mount) {
 
 double BeamAngle(const LaserScan& scan, int index) {
   return scan.angle_min_rad + static_cast<double>(index) * scan.angle_increment_rad;
-}
-
-// cos and sin of every beam angle of a scan geometry, remembered for the last few (front,
-// rear): the core turns the same scan into points several times a step (reflex, wall
-// centring), and the beam angles' sincos was the largest single cost left in a closed-loop
-// run. The same doubles in give the same values out, so the points are bit for bit the same.
-// Per thread, so two cores in two threads share nothing.
-struct BeamTable {
-  double angle_min_rad = 0.0;
-  double angle_increment_rad = 0.0;
-  std::size_t beams = 0;
-  std::vector<double> cos_a, sin_a;
-};
-
-const BeamTable& BeamCosSin(const LaserScan& scan) {
-  thread_local std::vector<BeamTable> tables;
-  const std::size_t beams = scan.ranges_m.size();
-  for (const BeamTable& t : tables) {
-    if (t.angle_min_rad == scan.angle_min_rad && t.angle_increment_rad == scan.angle_increment_rad && t.beams == beams) {
-      return t;
-    }
-  }
-  if (tables.size() >= 8) tables.erase(tables.begin());  // bounded: a vehicle has a handful of lasers
-  BeamTable t{scan.angle_min_rad, scan.angle_increment_rad, beams, {}, {}};
-  for (std::size_t i = 0; i < beams; ++i) {
-    const double angle_rad = BeamAngle(scan, static_cast<int>(i));
-    t.cos_a.push_back(std::cos(angle_rad));
-    t.sin_a.push_back(std::sin(angle_rad));
-  }
-  tables.push_back(std::move(t));
-  return tables.back();
 }
 
 }  // namespace
@@ -69,7 +39,7 @@ std::vector<Point2> ScanPointsInBase(const LaserScan& scan, const MountPose& T_b
   const Eigen::Vector3d t_base_sensor(T_base_sensor.x_m, T_base_sensor.y_m, T_base_sensor.z_m);
   std::vector<Point2> points;
   points.reserve(scan.ranges_m.size());
-  const BeamTable& beams = BeamCosSin(scan);
+  const BeamTable& beams = BeamCosSin(scan.angle_min_rad, scan.angle_increment_rad, scan.ranges_m.size());
   for (std::size_t i = 0; i < scan.ranges_m.size(); ++i) {
     const float range_m = scan.ranges_m[i];
     if (!IsRealReturn(range_m, scan.range_max_m)) continue;

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
 
+#include "base/beam_table.h"
 #include "sim/ray_cast.h"
 
 namespace adit::sim {
@@ -121,38 +121,6 @@ double BeamRange(const World& world, const Eigen::Vector3d& origin, const Eigen:
   return hit.t + eps + second.t;
 }
 
-namespace {
-
-// cos and sin of every beam angle of one scan geometry. Every scan of a laser has the same
-// angles, and computing them per scan was the largest single cost of a closed-loop run after
-// the reflex (sincos ~19 %, with the core's own). The last few geometries are remembered
-// (front, rear, vertical, tilt): the same doubles in, the same values out, so the scans are
-// bit for bit what they were.
-struct BeamTable {
-  double angle_min_rad = 0.0;
-  double angle_increment_rad = 0.0;
-  std::int64_t beams = 0;
-  std::vector<double> cos_a, sin_a;
-};
-
-const BeamTable& BeamCosSin(double angle_min_rad, double angle_increment_rad, std::int64_t beams) {
-  thread_local std::vector<BeamTable> tables;  // per thread: two simulators in two threads share nothing
-  for (const BeamTable& t : tables) {
-    if (t.angle_min_rad == angle_min_rad && t.angle_increment_rad == angle_increment_rad && t.beams == beams) return t;
-  }
-  if (tables.size() >= 8) tables.erase(tables.begin());  // bounded: a run has a handful of lasers
-  BeamTable t{angle_min_rad, angle_increment_rad, beams, {}, {}};
-  for (std::int64_t i = 0; i < beams; ++i) {
-    const double a = angle_min_rad + static_cast<double>(i) * angle_increment_rad;
-    t.cos_a.push_back(std::cos(a));
-    t.sin_a.push_back(std::sin(a));
-  }
-  tables.push_back(std::move(t));
-  return tables.back();
-}
-
-}  // namespace
-
 LaserScan SimulateScan(const World& world, const Isometry3& T_world_sensor, const LaserParams& params,
                        std::uint16_t sensor_id, Rng& rng, double tilt_rad) {
   LaserScan scan;
@@ -164,7 +132,7 @@ LaserScan SimulateScan(const World& world, const Isometry3& T_world_sensor, cons
   const Eigen::Matrix3d R = T_world_sensor.linear() *
                             Eigen::AngleAxisd(tilt_rad, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const Eigen::Vector3d origin = T_world_sensor.translation();
-  const BeamTable& beams = BeamCosSin(scan.angle_min_rad, scan.angle_increment_rad, params.beams);
+  const BeamTable& beams = BeamCosSin(scan.angle_min_rad, scan.angle_increment_rad, static_cast<std::size_t>(params.beams));
   for (std::int64_t i = 0; i < params.beams; ++i) {
     const std::size_t b = static_cast<std::size_t>(i);
     const Eigen::Vector3d d = R * Eigen::Vector3d(beams.cos_a[b], beams.sin_a[b], 0.0);
