@@ -70,11 +70,7 @@ StepOutput Core::Step(const Frame& frame) {
   } else {
     Route(frame, &obs, &out);  // 2.
   }
-  if (command_odometry_) {
-    const Odometry odom = command_odometry_->Advance(now_us_);
-    odometry_.Add(odom);
-    if (slam_) slam_->AddOdometry(now_us_, odom);
-  }
+  if (command_odometry_) TakeOdometry(command_odometry_->Advance(now_us_));
   obs.odometer_m = odometry_.odometer_m();
   obs.pose = CurrentPose();
   obs.route_start_reached = route_start_reached_;
@@ -103,10 +99,16 @@ StepOutput Core::Step(const Frame& frame) {
   return out;
 }
 
+// One odometry reading, from the sensor or from the commands: the pose and odometer, and SLAM's
+// motion guess.
+void Core::TakeOdometry(const Odometry& odom) {
+  odometry_.Add(odom);
+  if (slam_) slam_->AddOdometry(now_us_, odom);
+}
+
 void Core::Route(const Frame& frame, Observation* obs, StepOutput* out) {
   if (const auto* odom = std::get_if<Odometry>(&frame.data)) {
-    odometry_.Add(*odom);
-    if (slam_) slam_->AddOdometry(now_us_, *odom);
+    TakeOdometry(*odom);
   } else if (const auto* scan = std::get_if<LaserScan>(&frame.data)) {
     if (horizontal_laser_id_ && scan->sensor_id == *horizontal_laser_id_) {
       last_horizontal_scan_ = *scan;

@@ -62,6 +62,7 @@ class Core {
   void Route(const Frame& frame, Observation* obs, StepOutput* out);
   void Localise(const LaserScan& scan, StepOutput* out);
   void RefreshReflexPoints();
+  void TakeOdometry(const Odometry& odom);
   std::optional<Pose2> CurrentPose() const;
   void AfterDecision(const Observation& obs, SupervisorOutput* decision, StepOutput* out);
   void PlanAfterSweep(const Observation& obs, SupervisorOutput* decision, StepOutput* out);
