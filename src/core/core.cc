@@ -200,6 +200,13 @@ void Core::PlanAfterSweep(const Observation& obs, SupervisorOutput* decision, St
   if (params_.wall_centring.enabled && last_horizontal_scan_) {
     const auto walls = MeasureWallCentring(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring);
     if (walls && !walls->one_sided) request.grid_yaw_rad = pose->yaw_rad + walls->corridor_yaw_rad;
+    // The squeeze (nav/navigator.h step 3): a narrow passage the laser measures, beside or ahead.
+    if (walls && !walls->one_sided && walls->width_m <= params_.wall_centring.narrow_width_m_max) {
+      request.narrow_width_m = walls->width_m;
+    } else if (const auto ahead = MeasureNarrowPassage(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring,
+                                                     params_.vehicle.width_m)) {
+      request.narrow_width_m = ahead->width_m;
+    }
   }
   nav::NavPlan plan;
   if (reflex_stops_here_ >= kReflexStopsMax) {
@@ -245,11 +252,47 @@ double Core::WallOffsetForBreadcrumb(const Pose2& pose) const {
 // Between two walls closer than narrow_width_m_max the walls seen now steer, not the plan
 // (control/wall_centring.h step 5): the plan is a cell coarse and in the odometry frame of
 // the last sweep. The follower's speed stays (it already slows for the turn it asked for).
-void Core::SteerByNarrowWalls(Command* command) const {
+// Where step 5's window sees no narrow passage (before the mouth, near the exit) the walls of
+// one beside or ahead steer (step 6), but only where the path itself goes through it: a
+// narrow opening straight ahead that the plan turns away from (a cross-cut, a gap between
+// pillars) is not the way.
+void Core::SteerByNarrowWalls(const Pose2& T_odom_base, Command* command) const {
   if (!params_.wall_centring.enabled || !last_horizontal_scan_ || command->stop || !(command->speed_mps > 0.0)) return;
-  const auto centring = MeasureWallCentring(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring);
-  if (!centring || centring->one_sided || centring->width_m > params_.wall_centring.narrow_width_m_max) return;
-  command->curvature_inv_m = ForwardCentringCurvature(*centring, params_.wall_centring);
+  const WallCentringParams& walls = params_.wall_centring;
+  const auto beside = MeasureWallCentring(*last_horizontal_scan_, T_base_horizontal_, walls);
+  if (beside && !beside->one_sided && beside->width_m <= walls.narrow_width_m_max) {
+    command->curvature_inv_m = ForwardCentringCurvature(*beside, walls);
+    return;
+  }
+  const auto passage = MeasureNarrowPassage(*last_horizontal_scan_, T_base_horizontal_, walls, params_.vehicle.width_m);
+  if (passage && PathEntersPassage(path_.points, T_odom_base, *passage)) {
+    command->curvature_inv_m = ForwardCentringCurvature(*passage, walls);
+    return;
+  }
+  // Near the exit the front laser sees the open drift, but the rear half of the vehicle is
+  // still between the walls: a turn now (the smoothed path bends a few points early) swings
+  // the front corner into the wall (narrow_passage seed 89). Keep to the axis behind.
+  if (const auto behind = NarrowPassageBehind()) command->curvature_inv_m = ForwardCentringCurvature(*behind, walls);
+}
+
+// The rear laser's mount in the travel frame of a retract: the base frame turned by pi, so
+// "ahead" is behind the vehicle.
+MountPose Core::TravelFrameRear() const {
+  MountPose T_travel_rear = T_base_rear_;
+  T_travel_rear.x_m = -T_base_rear_.x_m;
+  T_travel_rear.y_m = -T_base_rear_.y_m;
+  T_travel_rear.yaw_rad = T_base_rear_.yaw_rad - M_PI;
+  return T_travel_rear;
+}
+
+// Step 6 on the rear laser, measured in the travel frame and turned back: across the drift
+// left and right swap, so the offset changes sign; the walls' direction, a line's, is the same.
+std::optional<WallCentring> Core::NarrowPassageBehind() const {
+  if (!last_rear_scan_) return std::nullopt;
+  std::optional<WallCentring> behind =
+      MeasureNarrowPassage(*last_rear_scan_, TravelFrameRear(), params_.wall_centring, params_.vehicle.width_m);
+  if (behind) behind->offset_m = -behind->offset_m;
+  return behind;
 }
 
 Command Core::Explore() {
@@ -262,7 +305,7 @@ Command Core::Explore() {
       path_active_ = false;
       path_wanted_ = follow.reason;
     }
-    SteerByNarrowWalls(&follow.command);
+    SteerByNarrowWalls(*pose, &follow.command);
     return follow.command;
   }
   if (!last_horizontal_scan_) return Command{};
@@ -289,12 +332,8 @@ double RetraceOffset(const WallCentring& now, double recorded_offset_m, const Ve
 // direction, a line's, is the same.
 std::optional<WallCentring> Core::RetractWallCentring() const {
   if (last_rear_scan_) {
-    MountPose T_travel_rear = T_base_rear_;
-    T_travel_rear.x_m = -T_base_rear_.x_m;
-    T_travel_rear.y_m = -T_base_rear_.y_m;
-    T_travel_rear.yaw_rad = T_base_rear_.yaw_rad - M_PI;
     std::optional<WallCentring> behind =
-        MeasureWallCentring(*last_rear_scan_, T_travel_rear, params_.wall_centring, corridor_width_m_);
+        MeasureWallCentring(*last_rear_scan_, TravelFrameRear(), params_.wall_centring, corridor_width_m_);
     if (behind) {
       behind->offset_m = -behind->offset_m;
       return behind;

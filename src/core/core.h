@@ -69,8 +69,10 @@ class Core {
   Command Behave(MissionState state);
   Command Explore();
   double WallOffsetForBreadcrumb(const Pose2& pose) const;
-  void SteerByNarrowWalls(Command* command) const;
+  void SteerByNarrowWalls(const Pose2& T_odom_base, Command* command) const;
   std::optional<WallCentring> RetractWallCentring() const;
+  std::optional<WallCentring> NarrowPassageBehind() const;
+  MountPose TravelFrameRear() const;
   void CountReflexStop();
   std::string RetractBlocked() const;
   Command Limit(const Command& desired, StepOutput* out);

@@ -122,3 +122,133 @@ TEST_CASE("Reversing onto a line beside the centre: the offset recorded on the w
 
 }  // namespace
 }  // namespace adit
+
+// Step 6: a narrow passage ahead, measured by a 1-degree laser (the simulator's) from the
+// wide drift before its mouth.
+namespace {
+
+struct Segment {
+  double x0, y0, x1, y1;
+};
+
+// The mouth of narrow_passage: a 4 m drift (walls y = +-2) up to x = 21, the faces at x = 21
+// out to the drift's walls, and a passage `width_m` wide centred on y = 0 beyond it.
+std::vector<Segment> MouthWorld(double width_m) {
+  const double h = 0.5 * width_m;
+  return {{-10, 2, 21, 2}, {-10, -2, 21, -2}, {21, h, 21, 2}, {21, -h, 21, -2}, {21, h, 40, h}, {21, -h, 40, -h}};
+}
+
+// The simulator's front laser: 1 m ahead of the base, 181 beams over 180 deg.
+const MountPose kFront{1.0, 0.0, 0.5, 0.0, 0.0, 0.0};
+
+// A scan of `world` by kFront, the vehicle at T_world_base.
+LaserScan ScanOf(const std::vector<Segment>& world, const Pose2& T_world_base) {
+  const Pose2 T_world_laser = T_world_base * Pose2{kFront.x_m, kFront.y_m, kFront.yaw_rad};
+  LaserScan scan;
+  scan.angle_min_rad = -M_PI / 2;
+  scan.angle_increment_rad = M_PI / 180;
+  scan.range_max_m = 30.0f;
+  for (int i = 0; i <= 180; ++i) {
+    const double a = T_world_laser.yaw_rad + scan.angle_min_rad + i * scan.angle_increment_rad;
+    const double dx = std::cos(a), dy = std::sin(a);
+    double best = 30.0;
+    for (const Segment& w : world) {
+      // Solve base + t d = w0 + u (w1 - w0).
+      const double ex = w.x1 - w.x0, ey = w.y1 - w.y0;
+      const double den = dx * ey - dy * ex;
+      if (std::abs(den) < 1e-12) continue;
+      const double qx = w.x0 - T_world_laser.x_m, qy = w.y0 - T_world_laser.y_m;
+      const double t = (qx * ey - qy * ex) / den, u = (qx * dy - qy * dx) / den;
+      if (t > 0.0 && u >= 0.0 && u <= 1.0) best = std::min(best, t);
+    }
+    scan.ranges_m.push_back(static_cast<float>(best));
+  }
+  return scan;
+}
+
+}  // namespace
+
+TEST_CASE("narrow passage: its centre line from the walls beyond the mouth, not the faces beside it") {
+  const WallCentringParams params;
+  // 0.1 m right of the passage's axis, heading 0.05 rad to the left, 3 m before the mouth.
+  const LaserScan scan = ScanOf(MouthWorld(1.5), Pose2{18.0, -0.1, 0.05});
+  // The walls beside the vehicle are the 4 m drift's: step 5 does not see a narrow passage.
+  const auto beside = MeasureWallCentring(scan, kFront, params);
+  CHECK((!beside || beside->width_m > params.narrow_width_m_max));
+  const auto ahead = MeasureNarrowPassage(scan, kFront, params, 1.2);
+  REQUIRE(ahead.has_value());
+  CHECK(ahead->offset_m == Approx(-0.1 / std::cos(0.05)).margin(0.01));  // the vehicle is right of the line
+  CHECK(ahead->corridor_yaw_rad == Approx(-0.05).margin(0.005));
+  CHECK(ahead->width_m == Approx(1.5).margin(0.01));
+}
+
+TEST_CASE("narrow passage: none in a wide drift, a passage narrower than the vehicle or a face") {
+  const WallCentringParams params;
+  const Pose2 vehicle{18.0, 0.0, 0.0};
+  CHECK_FALSE(MeasureNarrowPassage(ScanOf(MouthWorld(4.0), vehicle), kFront, params, 1.2).has_value());
+  CHECK_FALSE(MeasureNarrowPassage(ScanOf(MouthWorld(1.0), vehicle), kFront, params, 1.2).has_value());
+  const std::vector<Segment> dead_end{{-10, 2, 21, 2}, {-10, -2, 21, -2}, {21, -2, 21, 2}};
+  CHECK_FALSE(MeasureNarrowPassage(ScanOf(dead_end, vehicle), kFront, params, 1.2).has_value());
+  // Wider than narrow_width_m_max: the walls beside steer in such a drift, or the plan does.
+  CHECK_FALSE(MeasureNarrowPassage(ScanOf(MouthWorld(2.0), vehicle), kFront, params, 1.2).has_value());
+}
+
+TEST_CASE("narrow passage: the law lines the vehicle up on the axis before the mouth") {
+  // The front bumper (1 m ahead of the base) 3 m before the mouth, 0.12 m right of the axis
+  // heading 0.04 rad further right (narrow_passage seed 18 came within 0.5 m of the mouth
+  // so); 0.3 m/s, 50 ms steps, a scan each step, until the bumper reaches the mouth (x = 20).
+  const WallCentringParams params;
+  for (const bool steer : {true, false}) {
+    double x = 17.0, y = -0.12, yaw = -0.04;
+    while (x < 20.0) {
+      double curvature = 0.0;
+      if (steer) {
+        const auto ahead = MeasureNarrowPassage(ScanOf(MouthWorld(1.5), Pose2{x, y, yaw}), kFront, params, 1.2);
+        if (ahead) curvature = ForwardCentringCurvature(*ahead, params);
+      }
+      const double ds = 0.3 * 0.05;
+      yaw += ds * curvature;
+      x += ds * std::cos(yaw);
+      y += ds * std::sin(yaw);
+    }
+    INFO("steering by the walls ahead: " << steer << ", y " << y << ", yaw " << yaw);
+    // 0.15 m a side for a 1.2 m vehicle: the corner at 1 m ahead stays clear only with both small.
+    const bool lined_up = std::abs(y) < 0.04 && std::abs(yaw) < 0.03;
+    CHECK(lined_up == steer);
+  }
+}
+
+TEST_CASE("narrow passage: only a path into the passage lets its walls steer") {
+  const WallCentringParams params;
+  const Pose2 T_odom_base{18.0, -0.1, 0.0};
+  const auto passage = MeasureNarrowPassage(ScanOf(MouthWorld(1.5), T_odom_base), kFront, params, 1.2);
+  REQUIRE(passage.has_value());
+  std::vector<Point2> straight, away, short_path;
+  for (double x = 18.0; x <= 23.0; x += 0.3) straight.push_back({x, -0.05});
+  for (double x = 18.0; x <= 23.0; x += 0.3) away.push_back({x, x < 19.5 ? -0.1 : -0.1 + (x - 19.5)});  // turns left
+  for (double x = 18.0; x <= 19.2; x += 0.3) short_path.push_back({x, -0.1});  // ends before the window
+  CHECK(PathEntersPassage(straight, T_odom_base, *passage));
+  CHECK_FALSE(PathEntersPassage(away, T_odom_base, *passage));
+  CHECK_FALSE(PathEntersPassage(short_path, T_odom_base, *passage));
+}
+
+TEST_CASE("narrow passage: near the exit its walls beside the vehicle, and a path that turns after it") {
+  // The passage (walls y = +-0.75) opens into a 4 m drift at x = 29; the base at 27.2, its
+  // front laser at 28.2: step 5's window (to 4 m ahead of the base) takes in the wide drift.
+  const std::vector<Segment> exit{{0, 0.75, 29, 0.75}, {0, -0.75, 29, -0.75}, {29, 0.75, 29, 2},
+                                  {29, -0.75, 29, -2}, {29, 2, 60, 2},       {29, -2, 60, -2}};
+  const WallCentringParams params;
+  const Pose2 T_odom_base{27.2, 0.03, 0.0};
+  const LaserScan scan = ScanOf(exit, T_odom_base);
+  const auto beside = MeasureWallCentring(scan, kFront, params);
+  CHECK((!beside || beside->width_m > params.narrow_width_m_max));
+  const auto passage = MeasureNarrowPassage(scan, kFront, params, 1.2);
+  REQUIRE(passage.has_value());
+  CHECK(passage->offset_m == Approx(0.03).margin(0.01));
+  CHECK(passage->width_m == Approx(1.5).margin(0.01));
+  CHECK(passage->along_to_m <= 29.0 - 27.2 + 0.05);
+  // A path on the axis that turns right into a lane of the wide drift after the exit.
+  std::vector<Point2> path;
+  for (double x = 27.2; x <= 32.0; x += 0.3) path.push_back({x, x < 29.5 ? 0.0 : -0.8 * (x - 29.5)});
+  CHECK(PathEntersPassage(path, T_odom_base, *passage));
+}
