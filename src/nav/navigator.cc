@@ -24,13 +24,21 @@ bool InBox(const Pose2& T_odom_base, double x_m, double y_m, double ahead_m_min,
 void MarkKnownUnderVehicle(const Pose2& T_odom_base, bool first_sweep, const NavigatorParams& params,
                            const VehicleParams& real_vehicle, const VehicleParams& planned_vehicle,
                            terrain::TerrainMap* map) {
-  // One cell of margin: A* starts at the centre of the vehicle's cell and the nearest of the
-  // kernel headings, so its start footprint may reach a cell beyond the exact outline.
+  // A* checks its start at the centre of the vehicle's cell and the nearest of the kernel
+  // headings (plan/astar.cc), not at the pose: cells under either footprint, with one cell of
+  // margin for the kernels' rasterisation, are marked. With the exact outline only, a vehicle
+  // 0.06 rad off a heading bin whose floor behind was never seen (stopped 2 m after a sweep by
+  // a laser dropout) had its rear corners "in collision" (laser_dropout seed 15).
   const double margin_m = map->cells.cell_m();
+  const double bin_rad = 2.0 * M_PI / static_cast<double>(params.footprint.headings);
+  int start_ix = 0, start_iy = 0;
+  map->cells.CellOf(T_odom_base.x_m, T_odom_base.y_m, &start_ix, &start_iy);
+  const Pose2 T_odom_start{map->cells.CenterX(start_ix), map->cells.CenterY(start_iy),
+                           std::round(WrapAngle(T_odom_base.yaw_rad) / bin_rad) * bin_rad};
   const VehicleParams& vehicle = first_sweep ? planned_vehicle : real_vehicle;
   const double half_length_m = 0.5 * vehicle.length_m + margin_m, half_width_m = 0.5 * vehicle.width_m + margin_m;
   const double ahead_m_max = first_sweep ? half_length_m + params.first_sweep_blind_m : half_length_m;
-  const double reach_m = std::hypot(ahead_m_max, half_width_m);
+  const double reach_m = std::hypot(ahead_m_max, half_width_m) + margin_m;  // the start box's centre is a cell off
   terrain::Grid2<terrain::TerrainCell>& cells = map->cells;
   int ix0 = 0, iy0 = 0, ix1 = 0, iy1 = 0;
   // Clamp the search window to the grid (the vehicle is at its centre, so it is inside).
@@ -40,7 +48,11 @@ void MarkKnownUnderVehicle(const Pose2& T_odom_base, bool first_sweep, const Nav
     for (int ix = ix0; ix <= ix1; ++ix) {
       terrain::TerrainCell& cell = cells.At(ix, iy);
       if (cell.state != terrain::CellState::kUnknown) continue;
-      if (!InBox(T_odom_base, cells.CenterX(ix), cells.CenterY(iy), -half_length_m, ahead_m_max, half_width_m)) continue;
+      const double x_m = cells.CenterX(ix), y_m = cells.CenterY(iy);
+      if (!InBox(T_odom_base, x_m, y_m, -half_length_m, ahead_m_max, half_width_m) &&
+          !InBox(T_odom_start, x_m, y_m, -half_length_m, ahead_m_max, half_width_m)) {
+        continue;
+      }
       cell.state = terrain::CellState::kTraversable;
       cell.cost = 0;
       --map->cells_unknown;
@@ -121,6 +133,7 @@ bool NavigatorParams::IsValid(std::string* why) const {
   }
   if (!(centre_reach_m > 0.0 && centre_reach_m <= 10.0)) return fail("centre_reach_m must be in (0, 10]");
   if (!(start_tolerance_m >= 0.0 && start_tolerance_m <= 1.0)) return fail("start_tolerance_m must be in [0, 1]");
+  if (!(squeeze_m >= 0.0 && squeeze_m <= 0.3)) return fail("squeeze_m must be in [0, 0.3]");
   if (!(smooth_half_window >= 0 && smooth_half_window <= 10)) return fail("smooth_half_window must be in [0, 10]");
   if (!(length_margin_m >= 0.0 && length_margin_m <= 5.0)) return fail("length_margin_m must be in [0, 5]");
   if (!(first_sweep_blind_m >= 0.0 && std::isfinite(first_sweep_blind_m))) return fail("first_sweep_blind_m must be >= 0");
@@ -136,7 +149,7 @@ bool NavigatorParams::IsValid(std::string* why) const {
 namespace {
 // One plan with the footprint `length_margin_m` longer at each end.
 NavPlan PlanWithMargin(const PlanRequest& request, const NavigatorParams& params, const VehicleParams& real_vehicle,
-                       double length_margin_m, plan::AStarWorkspace* workspace);
+                       double length_margin_m, plan::AStarWorkspace* workspace, double squeeze_m = 0.0);
 
 }  // namespace
 
@@ -177,6 +190,16 @@ NavPlan PlanAheadOnAxes(const PlanRequest& request, const NavigatorParams& param
         break;
       }
     }
+  }
+  // The squeeze, last: only where the laser measures a passage the narrower footprint is
+  // for, and only when nothing with the whole footprint works.
+  const bool fits = request.narrow_width_m && params.squeeze_m > 0.0 &&
+                    *request.narrow_width_m >= real_vehicle.width_m + 2.0 * params.squeeze_m;
+  if (!plan.ok && fits && plan.failure != plan::PlanFailure::kNone) {
+    NavPlan squeezed = PlanWithMargin(request, params, real_vehicle, 0.0, workspace, params.squeeze_m);
+    squeezed.expansions += plan.expansions;
+    squeezed.searches += plan.searches;
+    if (squeezed.ok) plan = std::move(squeezed);
   }
   return plan;
 }
@@ -228,11 +251,13 @@ NavPlan PlanAhead(const PlanRequest& request, const NavigatorParams& params, con
 namespace {
 
 NavPlan PlanWithMargin(const PlanRequest& request, const NavigatorParams& params, const VehicleParams& real_vehicle,
-                       double length_margin_m, plan::AStarWorkspace* workspace) {
+                       double length_margin_m, plan::AStarWorkspace* workspace, double squeeze_m) {
   NavPlan plan;
   plan.length_margin_m = length_margin_m;
+  plan.squeeze_m = squeeze_m;
   VehicleParams vehicle = real_vehicle;  // step 3's footprint; the terrain keeps the real height
   vehicle.length_m += 2.0 * length_margin_m;
+  vehicle.width_m -= 2.0 * squeeze_m;
   const Pose2& pose = request.T_odom_base;
   plan.goal = Point2{pose.x_m + params.goal_ahead_m * std::cos(request.corridor_yaw_rad),
                      pose.y_m + params.goal_ahead_m * std::sin(request.corridor_yaw_rad)};

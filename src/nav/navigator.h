@@ -24,7 +24,15 @@
 //      with that footprint (tracking error, a turn near a corner) the plan is made again with
 //      the vehicle's own footprint: the reduced margin; and if the vehicle's own footprint
 //      is "in collision" where it stands unharmed, from a start up to start_tolerance_m
-//      beside it (the map and the pose disagree by a cell or two). C-space (plan/cspace.h) and A* (plan/astar.h) from the vehicle's pose to the point
+//      beside it (the map and the pose disagree by a cell or two). If all of these fail
+//      where the laser measures a narrow passage (request.narrow_width_m) at least
+//      2 * squeeze_m wider than the vehicle, once more with the footprint squeeze_m narrower
+//      a side: each wall of a 1.5 m passage comes out a cell thick or two in the terrain map
+//      (the overlapping regions of step 2 of terrain_map.h, and a wall 1 cm from a cell edge
+//      spilling over it with the laser's noise), which is all of a 1.2 m vehicle's 0.15 m a
+//      side (narrow_passage seed 66, stopped centred inside the narrows, "start in
+//      collision"). There the walls seen now steer to the centimetre, and the plan still
+//      checks the floor, the roof and what stands in the way. C-space (plan/cspace.h) and A* (plan/astar.h) from the vehicle's pose to the point
 //      goal_ahead_m ahead along the corridor direction (nav/corridor_direction.h; the
 //      vehicle's heading when there is no estimate). A* grows the goal region on failure.
 //      The path is smoothed (nav/path_smoothing.h) so the follower does not copy the
@@ -68,6 +76,7 @@ struct NavigatorParams {
   double goal_ahead_m = 5.0;         // the issue's default: one scan interval ahead
   double first_sweep_blind_m = 0.5;  // step 2: beyond the stand-off; the default mount's band ends 0.8 m past the bumper
   double start_tolerance_m = 0.2;     // step 3: a start "in collision" may shift this far across
+  double squeeze_m = 0.1;            // step 3: between walls the laser measures, the footprint this much narrower a side
   double centre_reach_m = 3.0;       // step 3: free farther than this on a side: a junction, no centring
   bool centre_goal = true;           // step 3: goal to the middle of the free span across the corridor
   std::int64_t smooth_half_window = 2;  // step 3: moving average of +-2 path points (nav/path_smoothing.h)
@@ -86,6 +95,7 @@ struct NavigatorParams {
     v.Field("enabled", enabled, "", "plan on tilt sweeps (needs a tilt laser); off: the widest-gap follower explores");
     v.Field("goal_ahead_m", goal_ahead_m, "m", "each plan's goal lies this far ahead along the corridor");
     v.Field("start_tolerance_m", start_tolerance_m, "m", "a start in collision may be shifted this far across the heading (map and pose disagree)");
+    v.Field("squeeze_m", squeeze_m, "m", "a failed plan in a narrow passage the laser measures is made again with the footprint this much narrower at each side (0: off)");
     v.Field("centre_reach_m", centre_reach_m, "m", "centring looks this far each side; farther free space is a junction (no centring)");
     v.Field("centre_goal", centre_goal, "", "move the goal across the corridor to the middle of the traversable span");
     v.Field("smooth_half_window", smooth_half_window, "", "the path is smoothed over +-this many points before it is followed (0: off)");
@@ -109,6 +119,10 @@ struct PlanRequest {
   // Step 5: the direction the plan's grid is laid along (its x axis), odometry frame;
   // nullopt: the odometry frame's own axes.
   std::optional<double> grid_yaw_rad;
+  // Step 3's squeeze: the width of a narrow passage the horizontal laser measures beside the
+  // vehicle or just ahead of it (control/wall_centring.h steps 5-6: there the walls steer);
+  // nullopt: none.
+  std::optional<double> narrow_width_m;
 };
 
 struct NavPlan {
@@ -123,6 +137,7 @@ struct NavPlan {
   double goal_radius_m = 0.0;
   double length_margin_m = 0.0;     // the stand-off planned with (0 after step 3's retry)
   double start_offset_m = 0.0;      // across the heading, left positive (step 3's shifted start)
+  double squeeze_m = 0.0;           // the footprint this much narrower a side (step 3's squeeze)
   plan::PlanFailure failure = plan::PlanFailure::kNone;  // A*'s, when it was A* that failed
   std::int64_t points = 0;          // sweep points used
   std::int64_t cells_unknown = 0;   // of the terrain map, after step 2

@@ -161,3 +161,76 @@ TEST_CASE("navigator: a narrow passage 0.05 rad off the odometry axes is planned
   }
   CHECK(c * along.path.back().x_m + s * along.path.back().y_m == Approx(5.0).margin(0.6));
 }
+
+TEST_CASE("navigator: in a narrow passage the laser measures, a failed plan is made again squeezed") {
+  // A 1.4 m passage (the vehicle is 1.2 m): each wall comes out a cell or two thick in the
+  // terrain map, so the whole footprint fits nowhere. The laser's measurement of the passage
+  // lets the plan use a footprint 0.1 m narrower a side; the roof and the floor still count.
+  auto passage = [](double x0, double x1, double half_width_m) {
+    std::vector<Point3> points;
+    for (double x = x0; x < x1; x += 0.05) {
+      for (double y = -half_width_m + 0.025; y < half_width_m; y += 0.05) points.push_back({x, y, 0.0});
+      for (double z = 0.0; z <= 2.4; z += 0.1) {
+        points.push_back({x, -half_width_m, z});
+        points.push_back({x, half_width_m, z});
+      }
+    }
+    return points;
+  };
+  const std::vector<Point3> sweep = passage(1.8, 10.0, 0.7);
+  const std::vector<Point3> previous = passage(-6.0, 1.8, 0.7);
+  nav::PlanRequest request;
+  request.sweep = &sweep;
+  request.previous_sweep = &previous;
+  request.T_odom_base = Pose2{0.0, 0.0, 0.0};
+  request.corridor_yaw_rad = 0.0;
+  const nav::NavPlan whole = nav::PlanAhead(request, nav::NavigatorParams{}, VehicleParams{}, nullptr);
+  INFO("whole footprint: " << whole.why);
+  CHECK_FALSE(whole.ok);
+
+  request.narrow_width_m = 1.4;
+  const nav::NavPlan squeezed = nav::PlanAhead(request, nav::NavigatorParams{}, VehicleParams{}, nullptr);
+  INFO("squeezed: " << squeezed.why);
+  REQUIRE(squeezed.ok);
+  CHECK(squeezed.squeeze_m == 0.1);
+  for (const Point2& p : squeezed.path) CHECK(std::abs(p.y_m) < 0.1);
+  CHECK(squeezed.path.back().x_m == Approx(5.0).margin(0.6));
+
+  // Narrower than the vehicle plus the squeeze: no retry.
+  request.narrow_width_m = 1.3;
+  CHECK_FALSE(nav::PlanAhead(request, nav::NavigatorParams{}, VehicleParams{}, nullptr).ok);
+  // Off by its parameter.
+  request.narrow_width_m = 1.4;
+  nav::NavigatorParams off;
+  off.squeeze_m = 0.0;
+  CHECK_FALSE(nav::PlanAhead(request, off, VehicleParams{}, nullptr).ok);
+  // A beam 0.8 m over the floor in the passage still blocks the squeezed plan.
+  std::vector<Point3> beam = sweep;
+  for (double y = -0.7; y <= 0.7; y += 0.02) {
+    for (double dx = -0.1; dx <= 0.1; dx += 0.05) beam.push_back({3.0 + dx, y, 0.8});
+  }
+  request.sweep = &beam;
+  const nav::NavPlan blocked = nav::PlanAhead(request, nav::NavigatorParams{}, VehicleParams{}, nullptr);
+  CHECK_FALSE(blocked.ok);
+  CHECK(blocked.cells_untraversable > 0);
+}
+
+TEST_CASE("navigator: the floor under A*'s start footprint counts as stood on, not only the exact outline") {
+  // Stopped 2 m after the last sweep (a laser dropout mid-path), 0.06 rad off a heading bin:
+  // neither sweep saw the floor under the rear of the vehicle. A* checks its start at the
+  // nearest heading bin and the cell's centre, whose footprint pokes out of the exact outline.
+  const std::vector<Point3> sweep = Corridor(1.8, 10.0);
+  const std::vector<Point3> previous = Corridor(-0.3, 1.8);
+  nav::PlanRequest request;
+  request.sweep = &sweep;
+  request.previous_sweep = &previous;
+  request.corridor_yaw_rad = 0.0;
+  for (const double yaw_rad : {0.03, 0.06, 0.09, -0.06, -0.09}) {
+    for (const double y_m : {0.0, 0.05, 0.099}) {
+      request.T_odom_base = Pose2{0.04, y_m, yaw_rad};
+      const nav::NavPlan plan = nav::PlanAhead(request, nav::NavigatorParams{}, VehicleParams{}, nullptr);
+      INFO("yaw " << yaw_rad << ", y " << y_m << ": " << plan.why);
+      CHECK(plan.ok);
+    }
+  }
+}
