@@ -123,7 +123,7 @@ bool ClipToConvex(const std::vector<Point2>& poly, const Vector3d& o, const Vect
   const std::size_t n = poly.size();
   for (std::size_t k = 0; k < n; ++k) {
     const Point2& p = poly[k];
-    const Point2& q = poly[(k + 1) % n];
+    const Point2& q = poly[k + 1 < n ? k + 1 : 0];  // no integer division: this loop runs per ray and region
     const double ex = q.x_m - p.x_m, ey = q.y_m - p.y_m;
     // Inside is left of the edge: f(t) = e x (o + t d - p) >= 0.
     const double f0 = ex * (o.y() - p.y_m) - ey * (o.x() - p.x_m);
@@ -156,11 +156,39 @@ Vector3d EdgeNormalTowards(const std::vector<Point2>& poly, int edge) {
   return Vector3d(q.y_m - p.y_m, -(q.x_m - p.x_m), 0.0).normalized();
 }
 
-Vector3d PlaneNormal(const Plane& plane) { return Vector3d(-plane.gx, -plane.gy, 1.0).normalized(); }
+// Whether o + t d for some t in [0, t_max] lies in the box lo..hi over its first n axes
+// (slab test). Used only to skip elements, on boxes grown by kCullMargin_m: a NaN from a
+// huge reciprocal is ignored by std::max / std::min, which keeps the element.
+bool SegmentMeetsBox(const double* lo, const double* hi, const double* o, const double* d, int n, double t_max) {
+  double t_lo = 0.0, t_hi = t_max;
+  for (int k = 0; k < n; ++k) {
+    if (d[k] == 0.0) {
+      if (o[k] < lo[k] || o[k] > hi[k]) return false;
+      continue;
+    }
+    const double inv = 1.0 / d[k];
+    double ta = (lo[k] - o[k]) * inv, tb = (hi[k] - o[k]) * inv;
+    if (ta > tb) std::swap(ta, tb);
+    t_lo = std::max(t_lo, ta);
+    t_hi = std::min(t_hi, tb);
+    if (t_lo > t_hi) return false;
+  }
+  return true;
+}
 
-// Floor and ceiling of one region along the ray; updates *best.
-void CastRegion(const HeightRegion& r, std::uint32_t index, const Vector3d& o, const Vector3d& d,
-                RayHit3* best) {
+bool SegmentMeetsPlanBox(const RegionCull& c, const Vector3d& o, const Vector3d& d, double t_max) {
+  const double lo[2] = {c.x_lo_m, c.y_lo_m}, hi[2] = {c.x_hi_m, c.y_hi_m};
+  return SegmentMeetsBox(lo, hi, o.data(), d.data(), 2, t_max);
+}
+
+bool SegmentMeetsBox3(const CullBox3& b, const Vector3d& o, const Vector3d& d, double t_max) {
+  return SegmentMeetsBox(b.lo_m.data(), b.hi_m.data(), o.data(), d.data(), 3, t_max);
+}
+
+// Floor and ceiling of one region along the ray; updates *best. floor_normal (up) and
+// ceiling_normal (down) are the region's unit plane normals.
+void CastRegion(const HeightRegion& r, const Vector3d& floor_normal, const Vector3d& ceiling_normal,
+                std::uint32_t index, const Vector3d& o, const Vector3d& d, RayHit3* best) {
   double t0 = 0.0, t1 = best->t;
   int entry = -1;
   if (!ClipToConvex(r.polygon, o, d, &t0, &t1, &entry)) return;
@@ -172,8 +200,8 @@ void CastRegion(const HeightRegion& r, std::uint32_t index, const Vector3d& o, c
   const double dk = (r.ceiling.gx * d.x() + r.ceiling.gy * d.y()) - d.z();
   struct Surface { double v0, dv; HitKind kind; Material material; Vector3d normal; };
   const Surface surfaces[2] = {
-      {h0, dh, HitKind::kFloor, r.floor_material, PlaneNormal(r.floor)},
-      {k0, dk, HitKind::kCeiling, r.ceiling_material, -PlaneNormal(r.ceiling)}};
+      {h0, dh, HitKind::kFloor, r.floor_material, floor_normal},
+      {k0, dk, HitKind::kCeiling, r.ceiling_material, ceiling_normal}};
   for (const Surface& s : surfaces) {
     const double v_entry = s.v0 + t0 * s.dv;
     double t_hit = -1.0;
@@ -318,7 +346,12 @@ double IntersectShape(const Shape& shape, const Vector3d& origin, const Vector3d
   return IntersectEllipsoid(std::get<Ellipsoid>(shape), origin, direction, t_max, normal);
 }
 
-RayHit3 CastRay3(const World& world, const Vector3d& origin, const Vector3d& direction, double t_max) {
+namespace {
+
+// CastRay3 with (cull) or without the bounding-box tests of World::region_culls() and
+// World::obstacle_boxes(); both give the same bits (tests/sim/world_test.cc).
+RayHit3 CastRay3Impl(const World& world, const Vector3d& origin, const Vector3d& direction, double t_max,
+                     bool cull) {
   RayHit3 best;
   best.t = t_max;
   // (a) walls, on the plan projection: the parameter t is shared with the 3-D ray.
@@ -338,10 +371,21 @@ RayHit3 CastRay3(const World& world, const Vector3d& origin, const Vector3d& dir
   }
   // (b) floor and ceiling of every region.
   const auto& regions = world.regions();
-  for (std::uint32_t i = 0; i < regions.size(); ++i) CastRegion(regions[i], i, origin, direction, &best);
+  const auto& culls = world.region_culls();
+  for (std::uint32_t i = 0; i < regions.size(); ++i) {
+    if (cull) {
+      if (!SegmentMeetsPlanBox(culls[i], origin, direction, best.t)) continue;
+      CastRegion(regions[i], culls[i].floor_normal, culls[i].ceiling_normal, i, origin, direction, &best);
+    } else {
+      CastRegion(regions[i], PlaneNormalUp(regions[i].floor), -PlaneNormalUp(regions[i].ceiling), i, origin,
+                 direction, &best);
+    }
+  }
   // (c) obstacles.
   const auto& obstacles = world.obstacles();
+  const auto& boxes = world.obstacle_boxes();
   for (std::uint32_t i = 0; i < obstacles.size(); ++i) {
+    if (cull && !SegmentMeetsBox3(boxes[i], origin, direction, best.t)) continue;
     Vector3d n;
     const double t = IntersectShape(obstacles[i].shape, origin, direction, best.t, &n);
     if (t >= 0.0 && t < best.t) {
@@ -354,6 +398,18 @@ RayHit3 CastRay3(const World& world, const Vector3d& origin, const Vector3d& dir
   }
   if (best.kind == HitKind::kNone) best.t = t_max;
   return best;
+}
+
+}  // namespace
+
+RayHit3 CastRay3(const World& world, const Vector3d& origin, const Vector3d& direction, double t_max) {
+  // A default-constructed World has no culls; its (empty) element lists need none.
+  return CastRay3Impl(world, origin, direction, t_max, world.region_culls().size() == world.regions().size() &&
+                                                           world.obstacle_boxes().size() == world.obstacles().size());
+}
+
+RayHit3 CastRay3Unculled(const World& world, const Vector3d& origin, const Vector3d& direction, double t_max) {
+  return CastRay3Impl(world, origin, direction, t_max, false);
 }
 
 }  // namespace adit::sim

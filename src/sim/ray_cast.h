@@ -15,7 +15,8 @@
 // with the same parameter t; (b) the floor and ceiling planes of each height region over
 // the part of the ray inside the region (Cyrus-Beck clip; a ray entering a region below its
 // floor or above its ceiling hits the region's vertical face); (c) each obstacle, by its
-// closed-form intersection (slabs, quadratic).
+// closed-form intersection (slabs, quadratic). Regions and obstacles whose bounding box
+// (grown by kCullMargin_m, sim/world.h) the ray's segment misses are skipped untested.
 #pragma once
 
 #include <Eigen/Core>
@@ -48,6 +49,11 @@ struct RayHit3 {
 // Casts origin + t * direction (unit), 0 <= t <= t_max.
 RayHit3 CastRay3(const World& world, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                  double t_max);
+
+// CastRay3 without its bounding-box culling (World::region_culls, World::obstacle_boxes):
+// the reference the tests compare CastRay3 with, bit for bit.
+RayHit3 CastRay3Unculled(const World& world, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                         double t_max);
 
 // First t in [0, t_max] where the ray meets one shape, or a negative number if none.
 // On a hit, *normal is the outward surface normal there. Exposed for the tests.

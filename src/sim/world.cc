@@ -1,5 +1,6 @@
 #include "sim/world.h"
 
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -186,7 +187,65 @@ Status CheckStartEnclosed(const World& world, const WorldParams& params) {
   return std::nullopt;
 }
 
+// The margin for a box around coordinates of magnitude up to `scale_m`: kCullMargin_m plus
+// a relative part, so a world far from its origin keeps the same safety.
+double CullMargin(double scale_m) { return kCullMargin_m + 1e-9 * scale_m; }
+
+RegionCull MakeRegionCull(const HeightRegion& r) {
+  RegionCull c;
+  c.x_lo_m = c.x_hi_m = r.polygon[0].x_m;
+  c.y_lo_m = c.y_hi_m = r.polygon[0].y_m;
+  for (const Point2& p : r.polygon) {
+    c.x_lo_m = std::min(c.x_lo_m, p.x_m);
+    c.x_hi_m = std::max(c.x_hi_m, p.x_m);
+    c.y_lo_m = std::min(c.y_lo_m, p.y_m);
+    c.y_hi_m = std::max(c.y_hi_m, p.y_m);
+  }
+  const double m = CullMargin(std::max({std::abs(c.x_lo_m), std::abs(c.x_hi_m), std::abs(c.y_lo_m), std::abs(c.y_hi_m)}));
+  c.x_lo_m -= m, c.y_lo_m -= m, c.x_hi_m += m, c.y_hi_m += m;
+  c.floor_normal = PlaneNormalUp(r.floor);
+  c.ceiling_normal = -PlaneNormalUp(r.ceiling);
+  return c;
+}
+
+CullBox3 GrownShapeBounds(const Shape& shape) {
+  CullBox3 b = ShapeBounds(shape);
+  const double m = CullMargin(std::max(b.lo_m.cwiseAbs().maxCoeff(), b.hi_m.cwiseAbs().maxCoeff()));
+  b.lo_m.array() -= m;
+  b.hi_m.array() += m;
+  return b;
+}
+
+// Half extents along the world axes of a yawed box or ellipsoid with local half extents h.
+Eigen::Vector3d YawedHalfExtent(double yaw_rad, const Eigen::Vector3d& h) {
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  return R.cwiseAbs() * h;
+}
+
 }  // namespace
+
+Eigen::Vector3d PlaneNormalUp(const Plane& plane) { return Eigen::Vector3d(-plane.gx, -plane.gy, 1.0).normalized(); }
+
+CullBox3 ShapeBounds(const Shape& shape) {
+  CullBox3 b;
+  if (const Box* x = std::get_if<Box>(&shape)) {
+    const Eigen::Vector3d e = YawedHalfExtent(x->yaw_rad, x->half_extent_m);
+    b.lo_m = x->center_m - e;
+    b.hi_m = x->center_m + e;
+  } else if (const Cylinder* c = std::get_if<Cylinder>(&shape)) {
+    b.lo_m = Eigen::Vector3d(c->x_m - c->radius_m, c->y_m - c->radius_m, c->z_min_m);
+    b.hi_m = Eigen::Vector3d(c->x_m + c->radius_m, c->y_m + c->radius_m, c->z_max_m);
+  } else if (const Capsule* c = std::get_if<Capsule>(&shape)) {
+    b.lo_m = c->a_m.cwiseMin(c->b_m).array() - c->radius_m;
+    b.hi_m = c->a_m.cwiseMax(c->b_m).array() + c->radius_m;
+  } else {
+    const Ellipsoid& e = std::get<Ellipsoid>(shape);
+    const Eigen::Vector3d h = YawedHalfExtent(e.yaw_rad, e.semi_axis_m);
+    b.lo_m = e.center_m - h;
+    b.hi_m = e.center_m + h;
+  }
+  return b;
+}
 
 const char* MaterialName(Material material) {
   switch (material) {
@@ -248,6 +307,8 @@ Outcome<World> World::Build(WorldGeometry geometry, const WorldParams& params) {
   World world;
   world.geometry_ = std::move(geometry);
   world.grid_ = std::move(grid).value();
+  for (const HeightRegion& r : world.geometry_.regions) world.region_culls_.push_back(MakeRegionCull(r));
+  for (const Obstacle& o : world.geometry_.obstacles) world.obstacle_boxes_.push_back(GrownShapeBounds(o.shape));
   if (Status st = CheckJoined(world, params)) return *st;
   if (Status st = CheckStartEnclosed(world, params)) return *st;
   return world;

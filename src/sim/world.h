@@ -148,6 +148,25 @@ struct SegmentGrid {
   std::vector<PackedSegment> cell_segments;
 };
 
+// Bounds the ray caster tests before the exact intersections (sim/ray_cast.h), built once
+// by World::Build. Each box is the element's extent grown by kCullMargin_m, so a ray whose
+// segment misses the box cannot be given a hit by the exact test: the margin is orders of
+// magnitude above the rounding of those tests, and skipping an element changes no bit.
+constexpr double kCullMargin_m = 1e-3;
+
+struct CullBox3 {
+  Eigen::Vector3d lo_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d hi_m = Eigen::Vector3d::Zero();
+};
+
+// Per height region: its plan bounding box (z unbounded) and the unit normals of its floor
+// (facing up) and ceiling (facing down), which every floor or ceiling hit reports.
+struct RegionCull {
+  double x_lo_m = 0.0, y_lo_m = 0.0, x_hi_m = 0.0, y_hi_m = 0.0;
+  Eigen::Vector3d floor_normal = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d ceiling_normal = -Eigen::Vector3d::UnitZ();
+};
+
 class World {
  public:
   // Validates the geometry (finite numbers, convex regions, positive sizes), builds the
@@ -160,6 +179,9 @@ class World {
   const Pose2& start() const { return geometry_.start; }
   const std::string& source() const { return geometry_.source; }
   const SegmentGrid& grid() const { return grid_; }
+  // One per region and one per obstacle, in the same order (empty for a default World).
+  const std::vector<RegionCull>& region_culls() const { return region_culls_; }
+  const std::vector<CullBox3>& obstacle_boxes() const { return obstacle_boxes_; }
 
   // Floor and ceiling heights at a plan point (highest floor, lowest ceiling of the regions
   // containing it); false if no region contains the point.
@@ -169,7 +191,14 @@ class World {
  private:
   WorldGeometry geometry_;
   SegmentGrid grid_;
+  std::vector<RegionCull> region_culls_;
+  std::vector<CullBox3> obstacle_boxes_;
 };
+
+// The unit normal of z = plane.At(x, y) facing up (+z).
+Eigen::Vector3d PlaneNormalUp(const Plane& plane);
+// The axis-aligned box that holds the shape, not yet grown by a margin.
+CullBox3 ShapeBounds(const Shape& shape);
 
 bool PointInConvex(const std::vector<Point2>& polygon, double x_m, double y_m);
 

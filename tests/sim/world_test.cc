@@ -4,6 +4,7 @@
 // ellipsoids).
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <cstring>
 
 #include "sim/random.h"
 #include "sim/ray_cast.h"
@@ -191,6 +192,83 @@ TEST_CASE("Closed-form shape intersections", "[ray_cast]") {
   const Ellipsoid pile{Eigen::Vector3d(5, 0, 0), Eigen::Vector3d(2, 1, 1), kPi / 2};  // long axis along y
   CHECK(IntersectShape(pile, o, x, 100, &n) == Approx(4.0).margin(1e-12));
   CHECK(IntersectShape(pile, o, x, 3.9, &n) < 0);
+}
+
+// Bit-for-bit equality of two hits (memcmp on the doubles: == would let -0.0 match 0.0).
+bool SameBits(const RayHit3& a, const RayHit3& b) {
+  return a.kind == b.kind && std::memcmp(&a.t, &b.t, sizeof(double)) == 0 &&
+         std::memcmp(a.normal.data(), b.normal.data(), 3 * sizeof(double)) == 0 && a.material == b.material &&
+         a.index == b.index;
+}
+
+// A mine with every kind of region and obstacle: sloped drifts, a bend, a step, a low
+// ceiling, water, a beam, rubble, rails, a yawed box, a cylinder and a yawed ellipsoid.
+WorldGeometry FurnishedMine() {
+  WorldBuilder b("furnished");
+  b.AddDrift({"main", {{0, 0}, {60, 0}, {80, 20}}, {0.0, 1.5, 0.5}, 4.0, 2.2});
+  b.AddDrift({"branch", {{20, 0}, {20, 32}}, {}, 3.0, 2.0});
+  b.AddStep({{30, -2}, {34, -2}, {34, 2}, {30, 2}}, 1.2);
+  b.AddLowCeiling({{40, -2}, {44, -2}, {44, 2}, {40, 2}}, 1.5);
+  b.AddWater({{50, -2}, {54, -2}, {54, 2}, {50, 2}}, 1.3, Material::kSpecular);
+  b.AddBeam(Eigen::Vector3d(25, -2, 0.3), Eigen::Vector3d(26, 2, 0.9), 0.12);
+  b.AddRubble({70, 10}, 1.0, 4.0, 2.0, 1.0, 0.6);
+  b.AddRails({{2, -0.5}, {18, -0.5}}, 0.0);
+  b.AddObstacle(Obstacle{Box{Eigen::Vector3d(10, 1, 0.5), Eigen::Vector3d(0.5, 0.3, 0.5), 0.4}, Material::kRock, false, "box"});
+  b.AddObstacle(Obstacle{Cylinder{20, 15, 0.3, 0.0, 1.5}, Material::kSteel, false, "prop"});
+  b.AddObstacle(Obstacle{Ellipsoid{Eigen::Vector3d(20, 25, 0.0), Eigen::Vector3d(1.5, 0.8, 0.6), 1.0}, Material::kRubble, false, "pile"});
+  b.SetStart({5, 0, 0});
+  return b.Finish();
+}
+
+TEST_CASE("CastRay3's bounding-box culling changes no bit of any hit", "[ray_cast]") {
+  const World world = Build(FurnishedMine());
+  REQUIRE(world.obstacles().size() >= 5);
+  REQUIRE(world.region_culls().size() == world.regions().size());
+  REQUIRE(world.obstacle_boxes().size() == world.obstacles().size());
+  Rng rng(2026);
+  int obstacle_hits = 0, region_hits = 0, wall_hits = 0, misses = 0;
+  for (int i = 0; i < 200000; ++i) {
+    // Origins mostly inside the mine (near the floor, where the sensors are), some anywhere
+    // in its box; directions uniform on the sphere, a few exactly vertical or level.
+    const bool inside = i % 4 != 0;
+    const Eigen::Vector3d o = inside ? Eigen::Vector3d(rng.Uniform(0, 80), rng.Uniform(-2, 2), rng.Uniform(0.0, 2.5))
+                                     : Eigen::Vector3d(rng.Uniform(-10, 90), rng.Uniform(-10, 40), rng.Uniform(-3, 5));
+    Eigen::Vector3d d(rng.Gaussian(), rng.Gaussian(), rng.Gaussian());
+    if (i % 50 == 0) d = Eigen::Vector3d(0, 0, rng.Bernoulli(0.5) ? 1.0 : -1.0);
+    if (i % 50 == 1) d.z() = 0.0;
+    d.normalize();
+    const double t_max = rng.Bernoulli(0.1) ? rng.Uniform(0.0, 1.0) : rng.Uniform(1.0, 100.0);
+    const RayHit3 fast = CastRay3(world, o, d, t_max);
+    const RayHit3 slow = CastRay3Unculled(world, o, d, t_max);
+    if (!SameBits(fast, slow)) {
+      FAIL("ray " << i << " from (" << o.transpose() << ") along (" << d.transpose() << "): culled kind "
+                  << int(fast.kind) << " t " << fast.t << ", unculled kind " << int(slow.kind) << " t " << slow.t);
+    }
+    switch (slow.kind) {
+      case HitKind::kObstacle: ++obstacle_hits; break;
+      case HitKind::kWall: ++wall_hits; break;
+      case HitKind::kNone: ++misses; break;
+      default: ++region_hits; break;
+    }
+  }
+  // The rays exercise every branch, so equality is not vacuous.
+  CHECK(obstacle_hits > 200);
+  CHECK(region_hits > 1000);
+  CHECK(wall_hits > 1000);
+  CHECK(misses > 100);
+}
+
+TEST_CASE("Culling keeps a ray that grazes an obstacle's bounding box", "[ray_cast]") {
+  // A cylinder and a ray along its side, level with its top cap: the exact test decides.
+  WorldGeometry g = BoxWorld(-10, -10, 10, 10);
+  g.obstacles.push_back(Obstacle{Cylinder{5, 0, 0.5, 0.0, 1.0}, Material::kSteel, false, "prop"});
+  const World world = Build(g);
+  for (const double y : {0.5, std::nextafter(0.5, 0.0), std::nextafter(0.5, 1.0), 0.5 + 0.5 * kCullMargin_m}) {
+    for (const double z : {1.0, std::nextafter(1.0, 2.0), 0.5}) {
+      const Eigen::Vector3d o(0, y, z), d = Eigen::Vector3d::UnitX();
+      CHECK(SameBits(CastRay3(world, o, d, 20), CastRay3Unculled(world, o, d, 20)));
+    }
+  }
 }
 
 }  // namespace
