@@ -36,6 +36,11 @@ bool ClipToGrid(const SegmentGrid& g, double ox, double oy, double inv_dx, doubl
 }  // namespace
 
 RayHit2 CastRay2(const World& world, const Point2& origin, double dx, double dy, double t_max) {
+  return CastRay2Until(world, origin, dx, dy, t_max, kInf);
+}
+
+RayHit2 CastRay2Until(const World& world, const Point2& origin, double dx, double dy, double t_max,
+                      double t_stop) {
   const SegmentGrid& g = world.grid();
   const double ox = origin.x_m, oy = origin.y_m;
   RayHit2 result;
@@ -88,6 +93,7 @@ RayHit2 CastRay2(const World& world, const Point2& origin, double dx, double dy,
     // Step 4: stop once the best hit (or t_max) is no later than this cell's exit.
     const double t_cell_exit = std::min(t_next_x, t_next_y);
     if (best_num <= t_cell_exit * best_den) break;
+    if (t_cell_exit > t_stop) break;  // the caller has no use for a wall beyond t_stop
     // Next cell, written with selects instead of branches: which boundary comes first is
     // a coin toss for the branch predictor on a slanted ray.
     const bool along_x = t_next_x < t_next_y;
@@ -159,15 +165,16 @@ Vector3d EdgeNormalTowards(const std::vector<Point2>& poly, int edge) {
 // Whether o + t d for some t in [0, t_max] lies in the box lo..hi over its first n axes
 // (slab test). Used only to skip elements, on boxes grown by kCullMargin_m: a NaN from a
 // huge reciprocal is ignored by std::max / std::min, which keeps the element.
-bool SegmentMeetsBox(const double* lo, const double* hi, const double* o, const double* d, int n, double t_max) {
+// inv_d holds 1 / d per axis, computed once per ray.
+bool SegmentMeetsBox(const double* lo, const double* hi, const double* o, const double* d, const double* inv_d,
+                     int n, double t_max) {
   double t_lo = 0.0, t_hi = t_max;
   for (int k = 0; k < n; ++k) {
     if (d[k] == 0.0) {
       if (o[k] < lo[k] || o[k] > hi[k]) return false;
       continue;
     }
-    const double inv = 1.0 / d[k];
-    double ta = (lo[k] - o[k]) * inv, tb = (hi[k] - o[k]) * inv;
+    double ta = (lo[k] - o[k]) * inv_d[k], tb = (hi[k] - o[k]) * inv_d[k];
     if (ta > tb) std::swap(ta, tb);
     t_lo = std::max(t_lo, ta);
     t_hi = std::min(t_hi, tb);
@@ -176,13 +183,15 @@ bool SegmentMeetsBox(const double* lo, const double* hi, const double* o, const 
   return true;
 }
 
-bool SegmentMeetsPlanBox(const RegionCull& c, const Vector3d& o, const Vector3d& d, double t_max) {
+bool SegmentMeetsPlanBox(const RegionCull& c, const Vector3d& o, const Vector3d& d, const Vector3d& inv_d,
+                         double t_max) {
   const double lo[2] = {c.x_lo_m, c.y_lo_m}, hi[2] = {c.x_hi_m, c.y_hi_m};
-  return SegmentMeetsBox(lo, hi, o.data(), d.data(), 2, t_max);
+  return SegmentMeetsBox(lo, hi, o.data(), d.data(), inv_d.data(), 2, t_max);
 }
 
-bool SegmentMeetsBox3(const CullBox3& b, const Vector3d& o, const Vector3d& d, double t_max) {
-  return SegmentMeetsBox(b.lo_m.data(), b.hi_m.data(), o.data(), d.data(), 3, t_max);
+bool SegmentMeetsBox3(const CullBox3& b, const Vector3d& o, const Vector3d& d, const Vector3d& inv_d,
+                      double t_max) {
+  return SegmentMeetsBox(b.lo_m.data(), b.hi_m.data(), o.data(), d.data(), inv_d.data(), 3, t_max);
 }
 
 // Floor and ceiling of one region along the ray; updates *best. floor_normal (up) and
@@ -355,26 +364,36 @@ RayHit3 CastRay3Impl(const World& world, const Vector3d& origin, const Vector3d&
   RayHit3 best;
   best.t = t_max;
   // (a) walls, on the plan projection: the parameter t is shared with the 3-D ray.
-  if (direction.x() != 0.0 || direction.y() != 0.0) {
+  const bool plan_ray = direction.x() != 0.0 || direction.y() != 0.0;
+  auto wall_hit = [&](const RayHit2& wall) {
+    const WallSegment& s = world.walls()[wall.segment];
+    Vector3d n = cull ? world.wall_normals()[wall.segment] : WallNormal(s);
+    if (n.dot(direction) > 0) n = -n;
+    RayHit3 hit;
+    hit.kind = HitKind::kWall;
+    hit.t = wall.t;
+    hit.normal = n;
+    hit.material = s.material;
+    hit.index = wall.segment;
+    return hit;
+  };
+  if (plan_ray && !cull) {
     const RayHit2 wall = CastRay2(world, Point2{origin.x(), origin.y()}, direction.x(), direction.y(), t_max);
-    if (wall.hit) {
-      const WallSegment& s = world.walls()[wall.segment];
-      Vector3d n(-(s.b.y_m - s.a.y_m), s.b.x_m - s.a.x_m, 0.0);
-      n.normalize();
-      if (n.dot(direction) > 0) n = -n;
-      best.kind = HitKind::kWall;
-      best.t = wall.t;
-      best.normal = n;
-      best.material = s.material;
-      best.index = wall.segment;
-    }
+    if (wall.hit) best = wall_hit(wall);
   }
+  // With cull, the walls come last (below), once the nearest floor, ceiling or obstacle
+  // bounds how far the plan ray must walk. Same answer: every other candidate's t does not
+  // depend on the order (the order only gates candidates against the best so far), the
+  // others replace the best only when strictly nearer, so the wall wins iff wall.t <= their
+  // best t, and CastRay2Until returns CastRay2's very hit whenever that hit is nearer than
+  // t_stop by a margin far above rounding (ray_cast.h).
   // (b) floor and ceiling of every region.
   const auto& regions = world.regions();
   const auto& culls = world.region_culls();
+  const Vector3d inv_d = direction.cwiseInverse();  // for the culling slab tests only
   for (std::uint32_t i = 0; i < regions.size(); ++i) {
     if (cull) {
-      if (!SegmentMeetsPlanBox(culls[i], origin, direction, best.t)) continue;
+      if (!SegmentMeetsPlanBox(culls[i], origin, direction, inv_d, best.t)) continue;
       CastRegion(regions[i], culls[i].floor_normal, culls[i].ceiling_normal, i, origin, direction, &best);
     } else {
       CastRegion(regions[i], PlaneNormalUp(regions[i].floor), -PlaneNormalUp(regions[i].ceiling), i, origin,
@@ -385,7 +404,7 @@ RayHit3 CastRay3Impl(const World& world, const Vector3d& origin, const Vector3d&
   const auto& obstacles = world.obstacles();
   const auto& boxes = world.obstacle_boxes();
   for (std::uint32_t i = 0; i < obstacles.size(); ++i) {
-    if (cull && !SegmentMeetsBox3(boxes[i], origin, direction, best.t)) continue;
+    if (cull && !SegmentMeetsBox3(boxes[i], origin, direction, inv_d, best.t)) continue;
     Vector3d n;
     const double t = IntersectShape(obstacles[i].shape, origin, direction, best.t, &n);
     if (t >= 0.0 && t < best.t) {
@@ -396,6 +415,13 @@ RayHit3 CastRay3Impl(const World& world, const Vector3d& origin, const Vector3d&
       best.index = i;
     }
   }
+  if (plan_ray && cull) {
+    const bool other = best.kind != HitKind::kNone;
+    const double t_stop = other ? best.t * (1.0 + 1e-6) + 1e-9 : kInf;
+    const RayHit2 wall =
+        CastRay2Until(world, Point2{origin.x(), origin.y()}, direction.x(), direction.y(), t_max, t_stop);
+    if (wall.hit && (!other || wall.t <= best.t)) best = wall_hit(wall);
+  }
   if (best.kind == HitKind::kNone) best.t = t_max;
   return best;
 }
@@ -404,8 +430,10 @@ RayHit3 CastRay3Impl(const World& world, const Vector3d& origin, const Vector3d&
 
 RayHit3 CastRay3(const World& world, const Vector3d& origin, const Vector3d& direction, double t_max) {
   // A default-constructed World has no culls; its (empty) element lists need none.
-  return CastRay3Impl(world, origin, direction, t_max, world.region_culls().size() == world.regions().size() &&
-                                                           world.obstacle_boxes().size() == world.obstacles().size());
+  return CastRay3Impl(world, origin, direction, t_max,
+                      world.region_culls().size() == world.regions().size() &&
+                          world.obstacle_boxes().size() == world.obstacles().size() &&
+                          world.wall_normals().size() == world.walls().size());
 }
 
 RayHit3 CastRay3Unculled(const World& world, const Vector3d& origin, const Vector3d& direction, double t_max) {

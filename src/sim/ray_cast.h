@@ -36,6 +36,15 @@ struct RayHit2 {
 // Casts origin + t * (dx, dy), 0 <= t <= t_max; (dx, dy) need not be unit length.
 RayHit2 CastRay2(const World& world, const Point2& origin, double dx, double dy, double t_max);
 
+// CastRay2, but the walk along the grid also ends at the first cell that starts beyond
+// t_stop. If CastRay2's hit has t * (1 + 1e-6) + 1e-9 <= t_stop, this returns that same
+// hit, bit for bit (the walk that finds it never passes t_stop: a wall that near is listed
+// in a cell before t_stop, and the margin is far above the rounding of the cell walk);
+// otherwise no hit, that same hit, or one beyond t_stop. CastRay3 uses it to end a steep ray's plan walk
+// once the floor or ceiling it meets first is passed.
+RayHit2 CastRay2Until(const World& world, const Point2& origin, double dx, double dy, double t_max,
+                      double t_stop);
+
 enum class HitKind : std::uint8_t { kNone = 0, kWall, kFloor, kCeiling, kRegionFace, kObstacle };
 
 struct RayHit3 {

@@ -224,6 +224,12 @@ Eigen::Vector3d YawedHalfExtent(double yaw_rad, const Eigen::Vector3d& h) {
 
 }  // namespace
 
+Eigen::Vector3d WallNormal(const WallSegment& s) {
+  Eigen::Vector3d n(-(s.b.y_m - s.a.y_m), s.b.x_m - s.a.x_m, 0.0);
+  n.normalize();
+  return n;
+}
+
 Eigen::Vector3d PlaneNormalUp(const Plane& plane) { return Eigen::Vector3d(-plane.gx, -plane.gy, 1.0).normalized(); }
 
 CullBox3 ShapeBounds(const Shape& shape) {
@@ -309,6 +315,7 @@ Outcome<World> World::Build(WorldGeometry geometry, const WorldParams& params) {
   world.grid_ = std::move(grid).value();
   for (const HeightRegion& r : world.geometry_.regions) world.region_culls_.push_back(MakeRegionCull(r));
   for (const Obstacle& o : world.geometry_.obstacles) world.obstacle_boxes_.push_back(GrownShapeBounds(o.shape));
+  for (const WallSegment& s : world.geometry_.walls) world.wall_normals_.push_back(WallNormal(s));
   if (Status st = CheckJoined(world, params)) return *st;
   if (Status st = CheckStartEnclosed(world, params)) return *st;
   return world;

@@ -182,6 +182,9 @@ class World {
   // One per region and one per obstacle, in the same order (empty for a default World).
   const std::vector<RegionCull>& region_culls() const { return region_culls_; }
   const std::vector<CullBox3>& obstacle_boxes() const { return obstacle_boxes_; }
+  // Per wall: its unit normal (-(b - a).y, (b - a).x, 0), normalised once here instead of
+  // per ray hit (WallNormal).
+  const std::vector<Eigen::Vector3d>& wall_normals() const { return wall_normals_; }
 
   // Floor and ceiling heights at a plan point (highest floor, lowest ceiling of the regions
   // containing it); false if no region contains the point.
@@ -193,7 +196,11 @@ class World {
   SegmentGrid grid_;
   std::vector<RegionCull> region_culls_;
   std::vector<CullBox3> obstacle_boxes_;
+  std::vector<Eigen::Vector3d> wall_normals_;
 };
+
+// The unit normal of a wall, to the left of a -> b.
+Eigen::Vector3d WallNormal(const WallSegment& s);
 
 // The unit normal of z = plane.At(x, y) facing up (+z).
 Eigen::Vector3d PlaneNormalUp(const Plane& plane);

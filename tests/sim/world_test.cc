@@ -94,6 +94,36 @@ TEST_CASE("CastRay2 agrees with the brute-force oracle", "[ray_cast]") {
   }
 }
 
+TEST_CASE("CastRay2Until returns CastRay2's hit whenever it is nearer than t_stop", "[ray_cast]") {
+  for (const double cell : {0.37, 1.0, 4.0}) {
+    const World world = Build(Mine(), cell);
+    Rng rng(7);
+    int same = 0, beyond = 0;
+    for (int i = 0; i < 20000; ++i) {
+      const Point2 o{rng.Uniform(-5, 90), rng.Uniform(-5, 70)};
+      const double a = rng.Uniform(-kPi, kPi);
+      const double t_max = rng.Uniform(0.5, 150.0);
+      const RayHit2 full = CastRay2(world, o, std::cos(a), std::sin(a), t_max);
+      // t_stop around the hit, from far below to far above it.
+      const double t_stop = rng.Uniform(0.0, 1.5) * (full.hit ? full.t : t_max);
+      const RayHit2 until = CastRay2Until(world, o, std::cos(a), std::sin(a), t_max, t_stop);
+      if (full.hit && full.t * (1 + 1e-6) + 1e-9 <= t_stop) {
+        REQUIRE(until.hit);
+        REQUIRE(std::memcmp(&until.t, &full.t, sizeof(double)) == 0);
+        REQUIRE(until.segment == full.segment);
+        ++same;
+      } else {
+        const bool unchanged = until.hit == full.hit && std::memcmp(&until.t, &full.t, sizeof(double)) == 0 &&
+                               until.segment == full.segment;
+        REQUIRE((!until.hit || until.t > t_stop || unchanged));
+        ++beyond;
+      }
+    }
+    CHECK(same > 1000);
+    CHECK(beyond > 1000);
+  }
+}
+
 TEST_CASE("Builder joins drifts: junction open and dead ends and stopping closed", "[world]") {
   const World world = Build(Mine());
   // From the main drift up the branch: through the junction to the panel's pillar at y=35.
