@@ -15,7 +15,8 @@
 // with the same parameter t; (b) the floor and ceiling planes of each height region over
 // the part of the ray inside the region (Cyrus-Beck clip; a ray entering a region below its
 // floor or above its ceiling hits the region's vertical face); (c) each obstacle, by its
-// closed-form intersection (slabs, quadratic).
+// closed-form intersection (slabs, quadratic). Regions and obstacles whose bounding box
+// (grown by kCullMargin_m, sim/world.h) the ray's segment misses are skipped untested.
 #pragma once
 
 #include <Eigen/Core>
@@ -35,6 +36,15 @@ struct RayHit2 {
 // Casts origin + t * (dx, dy), 0 <= t <= t_max; (dx, dy) need not be unit length.
 RayHit2 CastRay2(const World& world, const Point2& origin, double dx, double dy, double t_max);
 
+// CastRay2, but the walk along the grid also ends at the first cell that starts beyond
+// t_stop. If CastRay2's hit has t * (1 + 1e-6) + 1e-9 <= t_stop, this returns that same
+// hit, bit for bit (the walk that finds it never passes t_stop: a wall that near is listed
+// in a cell before t_stop, and the margin is far above the rounding of the cell walk);
+// otherwise no hit, that same hit, or one beyond t_stop. CastRay3 uses it to end a steep ray's plan walk
+// once the floor or ceiling it meets first is passed.
+RayHit2 CastRay2Until(const World& world, const Point2& origin, double dx, double dy, double t_max,
+                      double t_stop);
+
 enum class HitKind : std::uint8_t { kNone = 0, kWall, kFloor, kCeiling, kRegionFace, kObstacle };
 
 struct RayHit3 {
@@ -48,6 +58,11 @@ struct RayHit3 {
 // Casts origin + t * direction (unit), 0 <= t <= t_max.
 RayHit3 CastRay3(const World& world, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                  double t_max);
+
+// CastRay3 without its bounding-box culling (World::region_culls, World::obstacle_boxes):
+// the reference the tests compare CastRay3 with, bit for bit.
+RayHit3 CastRay3Unculled(const World& world, const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                         double t_max);
 
 // First t in [0, t_max] where the ray meets one shape, or a negative number if none.
 // On a hit, *normal is the outward surface normal there. Exposed for the tests.
