@@ -15,8 +15,9 @@ add_executable(adit
 target_link_libraries(adit PRIVATE adit_core adit_import adit_io adit_slam CLI11::CLI11)
 # `adit run` and `adit certify` need the closed loop (src/run), once the top level adds it.
 if(TARGET adit_run)
+  find_package(Threads REQUIRED)  # `adit certify --jobs`: runs on threads (the core never uses them)
   target_sources(adit PRIVATE certify_command.cc run_command.cc)
-  target_link_libraries(adit PRIVATE adit_run)
+  target_link_libraries(adit PRIVATE adit_run Threads::Threads)
   target_compile_definitions(adit PRIVATE ADIT_HAVE_RUN)
 endif()
 # The commit goes into the reproduction line `adit run` prints (never into its output files,

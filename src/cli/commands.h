@@ -72,6 +72,8 @@ struct CertifyArgs {
   std::string out_dir;
   std::int64_t seeds = 1;              // seeds 1..N per scenario
   std::string requirements = "docs/requirements.md";
+  std::int64_t jobs = 1;               // runs at once (threads); the report is the same for any
+  bool frames = false;                 // keep each run's frame log (remade exactly by its reproduce line)
   bool quiet = false;
 };
 int RunCertify(const CertifyArgs& args);

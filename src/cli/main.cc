@@ -87,6 +87,8 @@ int main(int argc, char** argv) {
   certify->add_option("--seeds", certify_args.seeds, "seeds 1..N per scenario")->capture_default_str()->check(CLI::Range(1, 1000));
   certify->add_option("--out", certify_args.out_dir, "output folder (created)")->required();
   certify->add_option("--requirements", certify_args.requirements, "the numbered requirements (REQ-n: statement)")->capture_default_str();
+  certify->add_option("--jobs", certify_args.jobs, "runs at once, one thread each (the report does not depend on it)")->capture_default_str()->check(CLI::Range(1, 64));
+  certify->add_flag("--frames", certify_args.frames, "keep each run's frame log frames.adit (mathies: ~300 MB a seed; the reproduce line remakes it exactly)");
   certify->add_flag("--quiet", certify_args.quiet, "no progress on stderr");
 #endif
 

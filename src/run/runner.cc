@@ -185,11 +185,13 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, const sim::World& world, const 
 Status ClosedLoop::Open() {
   const std::string& dir = options_.out_dir;
   if (Status st = MakeDirectories(dir)) return st;
-  Outcome<std::unique_ptr<FrameLogWriter>> log = FrameLogWriter::Create(
-      dir + "/" + kFramesFile, sensors_,
-      FrameLogWriterOptions{/*flush_each_record=*/false, /*sync_each_record=*/false});  // remade exactly from the seed
-  if (!log.ok()) return log.error();
-  log_ = std::move(log).value();
+  if (options_.write_frames) {
+    Outcome<std::unique_ptr<FrameLogWriter>> log = FrameLogWriter::Create(
+        dir + "/" + kFramesFile, sensors_,
+        FrameLogWriterOptions{/*flush_each_record=*/false, /*sync_each_record=*/false});  // remade exactly from the seed
+    if (!log.ok()) return log.error();
+    log_ = std::move(log).value();
+  }
   if (Status st = trace_sink_.Open(dir + "/" + kTraceFile)) return st;
   if (Status st = truth_sink_.Open(dir + "/" + kTruthFile)) return st;
   CoreParams params = s_.core;
@@ -303,7 +305,9 @@ Status ClosedLoop::Release(TimeUs up_to_us) {
 }
 
 Status ClosedLoop::Dispatch(const Frame& frame) {
-  if (Status st = log_->Append(frame)) return st;  // the runner only makes valid frames
+  if (log_) {
+    if (Status st = log_->Append(frame)) return st;  // the runner only makes valid frames
+  }
   const StepOutput out = core_.Step(frame);
   ++result_.frames;
   trace_.Append(out, &trace_sink_.buffer());
@@ -384,7 +388,9 @@ Status ClosedLoop::Finish() {
   RunFacts& f = result_.facts;
   f.final_state = core_.state();
   f.end_us = now_us_;
-  if (Status st = log_->Close()) return st;
+  if (log_) {
+    if (Status st = log_->Close()) return st;
+  }
   if (Status st = trace_sink_.Close()) return st;
   if (Status st = truth_sink_.Close()) return st;
   result_.expectations = EvaluateAll(s_.expectations, f);

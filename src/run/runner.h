@@ -44,6 +44,9 @@ struct RunOptions {
   std::uint64_t seed = 1;
   TimeUs progress_period_us = 60 * kUsPerSecond;  // simulated time between progress calls
   std::function<void(const RunProgress&)> progress;  // may be empty
+  // The frame log (frames.adit): off in `adit certify` unless asked for -- a 100-seed catalogue
+  // wrote ~50 GB of logs that the reproduction line remakes exactly (same scenario and seed).
+  bool write_frames = true;
 };
 
 struct RunResult {

@@ -11,6 +11,10 @@ if(TARGET adit)
   add_test(NAME run_record_replay_cli
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/record_replay.sh $<TARGET_FILE:adit> fixtures/run/tiny.yaml
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # adit certify --jobs: the same report and runs on one thread or three; --frames keeps logs.
+  add_test(NAME certify_jobs_cli
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/certify_jobs.sh $<TARGET_FILE:adit> fixtures/run/tiny.yaml
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
 
 # The scenario goldens (ci/golden.sh's scenario loop): every fixtures/scenarios/*.yaml at
