@@ -13,11 +13,14 @@
 #include "sim/floor_plan.h"
 #include "sim/random.h"
 #include "sim/ray_cast.h"
+#include "sim/sensors.h"
+#include "sim/world_builder.h"
 
 namespace {
 
 using namespace adit::sim;
 using adit::Outcome;
+using adit::SensorKind;
 
 constexpr double kPi = 3.14159265358979323846;
 const std::string kBruceton = std::string(ADIT_SOURCE_DIR) + "/fixtures/worlds/bruceton.png";
@@ -110,6 +113,75 @@ void BM_CastRay3_Bruceton(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
 }
 BENCHMARK(BM_CastRay3_Bruceton);
+
+// The closed-loop Mathies world (fixtures/scenarios/mathies.yaml: a 1.5 km drift with a
+// bend, four cross-cuts and the broken beam) and the beams of the four lasers of a run
+// (sensors.h default mounts and fields) from 400 vehicle poses along the drift, seeded.
+// Arg 0: CastRay3 (culled, walls last); Arg 1: CastRay3Unculled, the original order. Both
+// give the same bits (tests/sim/world_test.cc); the ratio is the culling's gain.
+//   build-bench/tests/bench/sim_bench --benchmark_filter=Mathies
+struct Ray3 {
+  Eigen::Vector3d origin, direction;
+};
+
+World BuildMathies() {
+  WorldBuilder b("mathies");
+  b.AddDrift({"main", {{-5, 0}, {600, 0}, {1500, -70}}, {}, 4.5, 2.4});
+  b.AddDrift({"xc1", {{100, 0}, {100, 20}}, {}, 4.0, 2.4});
+  b.AddDrift({"xc2", {{200, 0}, {200, -20}}, {}, 4.0, 2.4});
+  b.AddDrift({"xc3", {{400, 0}, {400, 20}}, {}, 4.0, 2.4});
+  b.AddDrift({"xc4", {{500, 0}, {500, -20}}, {}, 4.0, 2.4});
+  b.AddBeam(Eigen::Vector3d(307.5, -2.25, 0.3), Eigen::Vector3d(308.5, 2.25, 0.9), 0.12);
+  b.SetStart({0, 0, 0});
+  Outcome<World> world = World::Build(b.Finish());
+  if (!world.ok()) {
+    std::fprintf(stderr, "%s\n", world.error().message.c_str());
+    std::abort();
+  }
+  return std::move(world).value();
+}
+
+std::vector<Ray3> MathiesRays(const World& world) {
+  Rng rng(20261214);
+  std::vector<Ray3> rays;
+  const LaserParams laser;
+  const TiltParams tilt;
+  for (int k = 0; k < 400; ++k) {
+    const double x = rng.Uniform(2.0, 310.0);  // the run drives to the beam at 308 m and back
+    const double y = x < 600 ? rng.Uniform(-1.0, 1.0) : -70.0 * (x - 600) / 900 + rng.Uniform(-1.0, 1.0);
+    const double yaw = (x < 600 ? 0.0 : std::atan2(-70.0, 900.0)) + (rng.Bernoulli(0.5) ? 0.0 : kPi) +
+                       rng.Uniform(-0.1, 0.1);
+    const Isometry3 T_world_base = VehiclePose3(world, adit::Pose2{x, y, yaw}, 2.0, 1.2);
+    for (const SensorKind kind : {SensorKind::kLaserHorizontal, SensorKind::kLaserVertical,
+                                  SensorKind::kLaserUpward, SensorKind::kLaserTilt}) {
+      const Isometry3 T = T_world_base * MountToIsometry(DefaultMount(kind));
+      const double t = kind == SensorKind::kLaserTilt ? rng.Uniform(tilt.tilt_min_rad, tilt.tilt_max_rad) : 0.0;
+      const Eigen::Matrix3d R = T.linear() * Eigen::AngleAxisd(t, Eigen::Vector3d::UnitY()).toRotationMatrix();
+      for (int i = 0; i < laser.beams; ++i) {
+        const double a = -0.5 * laser.fov_rad + i * laser.fov_rad / (laser.beams - 1);
+        rays.push_back(Ray3{T.translation(), R * Eigen::Vector3d(std::cos(a), std::sin(a), 0.0)});
+      }
+    }
+  }
+  return rays;
+}
+
+void BM_CastRay3_Mathies(benchmark::State& state) {
+  const World world = BuildMathies();
+  const std::vector<Ray3> rays = MathiesRays(world);
+  const bool unculled = state.range(0) == 1;
+  std::size_t i = 0;
+  double sum = 0.0;
+  for (auto _ : state) {
+    const Ray3& r = rays[i];
+    sum += (unculled ? CastRay3Unculled(world, r.origin, r.direction, 80.0)
+                     : CastRay3(world, r.origin, r.direction, 80.0)).t;
+    benchmark::DoNotOptimize(sum);
+    if (++i == rays.size()) i = 0;
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_CastRay3_Mathies)->Arg(0)->Arg(1);
 
 void BM_LoadBruceton(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(LoadBruceton(0.0).walls().size());
