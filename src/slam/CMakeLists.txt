@@ -14,6 +14,7 @@ add_library(adit_slam STATIC
   robust_optimizer.cc
   relations_eval.cc
   slam2d.cc
+  trajectory_error.cc
   sparse_cholesky.cc
 )
 # adit_scan_matching: 2-D SLAM (slam2d.cc, loop_closure.cc) matches scans and local maps.

@@ -16,3 +16,7 @@ adit_add_test(slam2d_test
 adit_add_test(robust_optimizer_test
   robust_optimizer_test.cc
   LIBS adit_slam)
+# Absolute trajectory error (ATE) against ground truth (`adit eval trajectory`).
+adit_add_test(trajectory_error_test
+  trajectory_error_test.cc
+  LIBS adit_slam)
