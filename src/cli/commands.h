@@ -58,6 +58,13 @@ struct EvalRelationsArgs {
 };
 int RunEvalRelations(const EvalRelationsArgs& args);
 
+struct EvalTrajectoryArgs {
+  std::string estimated;               // TUM
+  std::string truth;                   // TUM (the simulator's truth.tum)
+  double stamp_tolerance_s = 0.05;     // nearest-stamp association window
+};
+int RunEvalTrajectory(const EvalTrajectoryArgs& args);
+
 struct RunArgs {
   std::string scenario;                // a scenario file (docs/scenarios.md)
   std::string out_dir;

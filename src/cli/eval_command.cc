@@ -2,6 +2,12 @@
 // relative-error metric (slam/relations_eval.h) of a TUM trajectory against a relations file,
 // printed as one JSON line. Exit 1 when a relation's stamp has no pose in the trajectory (the
 // figures are still printed, with the count), so a script cannot miss a partial evaluation.
+//
+// `adit eval trajectory ESTIMATED TRUTH [--stamp-tolerance-s S]`: the absolute trajectory
+// error (slam/trajectory_error.h) of a TUM trajectory against a TUM ground truth, aligned
+// (rigid SE(2) fit of the positions), anchored (tied at the first pose) and unaligned, as one
+// JSON line. Exit 1, figures still
+// printed, when an estimated pose has no truth pose within the tolerance, or none matched.
 #include <cstdio>
 #include <string>
 
@@ -10,6 +16,7 @@
 #include "io/json_writer.h"
 #include "io/map_writers.h"
 #include "slam/relations_eval.h"
+#include "slam/trajectory_error.h"
 
 namespace adit::cli {
 namespace {
@@ -23,6 +30,32 @@ std::string StatsJson(const slam::ErrorStats& stats) {
   std::string text = JsonLine().Num("mean", stats.mean).Num("std", stats.std).Num("max", stats.max).Finish();
   text.pop_back();  // the newline Finish() adds
   return text;
+}
+
+std::string FiguresJson(const slam::AbsoluteErrorFigures& f) {
+  std::string text = JsonLine()
+                         .Num("translation_rmse_m", f.translation_rmse_m)
+                         .Num("translation_mean_m", f.translation_mean_m)
+                         .Num("translation_median_m", f.translation_median_m)
+                         .Num("translation_max_m", f.translation_max_m)
+                         .Num("heading_rms_deg", f.heading_rms_deg)
+                         .Num("final_translation_m", f.final_translation_m)
+                         .Num("final_heading_deg", f.final_heading_deg)
+                         .Finish();
+  text.pop_back();
+  return text;
+}
+
+std::string PoseJson(const Pose2& pose) {
+  std::string text = JsonLine().Num("x_m", pose.x_m).Num("y_m", pose.y_m).Num("yaw_rad", pose.yaw_rad).Finish();
+  text.pop_back();
+  return text;
+}
+
+Outcome<std::vector<StampedPose>> ReadTum(const std::string& path) {
+  Outcome<std::string> text = ReadFile(path);
+  if (!text.ok()) return text.error();
+  return ParseTum(text.value(), path);
 }
 
 }  // namespace
@@ -61,6 +94,52 @@ int RunEvalRelations(const EvalRelationsArgs& args) {
     std::fprintf(stderr, "adit: %lld relations have a stamp with no pose in %s (first: %s:%lld)\n",
                  static_cast<long long>(result.relations_missing), args.trajectory.c_str(), args.relations.c_str(),
                  static_cast<long long>(result.first_missing_line));
+    return 1;
+  }
+  return 0;
+}
+
+int RunEvalTrajectory(const EvalTrajectoryArgs& args) {
+  Outcome<std::vector<StampedPose>> estimated = ReadTum(args.estimated);
+  if (!estimated.ok()) return Fail(estimated.error().message);
+  Outcome<std::vector<StampedPose>> truth = ReadTum(args.truth);
+  if (!truth.ok()) return Fail(truth.error().message);
+  // Checked before the conversion: llround of a huge or NaN value is undefined.
+  if (!(args.stamp_tolerance_s >= 0.0 && args.stamp_tolerance_s <= 3600.0)) {
+    return Fail("--stamp-tolerance-s must be in [0, 3600]");
+  }
+  slam::TrajectoryErrorParams params;
+  params.stamp_tolerance_us = SecondsToUs(args.stamp_tolerance_s);
+
+  const slam::TrajectoryErrorResult result = slam::EvaluateTrajectory(estimated.value(), truth.value(), params);
+  const slam::AssociationResult& association = result.association;
+  const std::string line = JsonLine()
+                               .Str("metric", "absolute_trajectory_error_se2")
+                               .Str("estimated", args.estimated)
+                               .Str("truth", args.truth)
+                               .Num("stamp_tolerance_s", args.stamp_tolerance_s)
+                               .Int("estimated_poses", result.estimated_poses)
+                               .Int("truth_poses", result.truth_poses)
+                               .Int("matched", static_cast<std::int64_t>(association.pairs.size()))
+                               .Int("unmatched", association.unmatched)
+                               .Num("first_unmatched_s", association.unmatched > 0 ? UsToSeconds(association.first_unmatched_time_us) : 0.0)
+                               .Num("stamp_offset_s_max", UsToSeconds(association.stamp_offset_us_max))
+                               .Raw("T_truth_estimate", PoseJson(result.T_truth_estimate))
+                               .Raw("T_truth_estimate_anchored", PoseJson(result.T_truth_estimate_anchored))
+                               .Raw("aligned", FiguresJson(result.aligned))
+                               .Raw("anchored", FiguresJson(result.anchored))
+                               .Raw("unaligned", FiguresJson(result.unaligned))
+                               .Finish();
+  std::fputs(line.c_str(), stdout);
+  if (association.pairs.empty()) {
+    std::fprintf(stderr, "adit: no pose of %s has a pose of %s within %g s\n", args.estimated.c_str(), args.truth.c_str(),
+                 args.stamp_tolerance_s);
+    return 1;
+  }
+  if (association.unmatched > 0) {
+    std::fprintf(stderr, "adit: %lld poses of %s have no pose of %s within %g s (first at %.6f s)\n",
+                 static_cast<long long>(association.unmatched), args.estimated.c_str(), args.truth.c_str(),
+                 args.stamp_tolerance_s, UsToSeconds(association.first_unmatched_time_us));
     return 1;
   }
   return 0;
