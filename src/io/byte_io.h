@@ -32,7 +32,11 @@ class ByteWriter {
 
  private:
   void Unsigned(std::uint64_t v, int size) {
-    for (int i = 0; i < size; ++i) out_.push_back(static_cast<char>((v >> (8 * i)) & 0xFFu));
+    // The bytes in a local buffer, then one append: a frame log record is mostly F32s, and
+    // one push_back per byte (each with its own capacity check) was the encoder's cost.
+    char bytes[8];
+    for (int i = 0; i < size; ++i) bytes[i] = static_cast<char>((v >> (8 * i)) & 0xFFu);
+    out_.append(bytes, static_cast<std::size_t>(size));
   }
   std::string out_;
 };

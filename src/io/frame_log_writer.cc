@@ -14,6 +14,9 @@ Outcome<std::unique_ptr<FrameLogWriter>> FrameLogWriter::Create(const std::strin
   if (auto why = CheckSensorTable(sensors)) return Error{path + ": bad sensor table: " + *why};
   std::FILE* file = std::fopen(path.c_str(), "wb");
   if (file == nullptr) return Error{path + ": cannot create: " + std::strerror(errno)};
+  // Without a flush per record the bytes go out in 1 MiB writes instead of stdio's default
+  // (the file system's block, 4 KiB): a simulated run writes ~300 MB, 70 000 write calls.
+  if (!options.flush_each_record && !options.sync_each_record) std::setvbuf(file, nullptr, _IOFBF, 1 << 20);
   std::unique_ptr<FrameLogWriter> writer(new FrameLogWriter(file, path, sensors, options));
   if (Status status = writer->WriteBytes(EncodeFrameLogHeader(sensors))) return *status;
   return writer;
