@@ -133,13 +133,14 @@ LaserScan SimulateScan(const World& world, const Isometry3& T_world_sensor, cons
                             Eigen::AngleAxisd(tilt_rad, Eigen::Vector3d::UnitY()).toRotationMatrix();
   const Eigen::Vector3d origin = T_world_sensor.translation();
   const BeamTable& beams = BeamCosSin(scan.angle_min_rad, scan.angle_increment_rad, static_cast<std::size_t>(params.beams));
+  const double below_max_m = std::nextafter(params.range_max_m, 0.0);  // once per scan, not per beam
   for (std::int64_t i = 0; i < params.beams; ++i) {
     const std::size_t b = static_cast<std::size_t>(i);
     const Eigen::Vector3d d = R * Eigen::Vector3d(beams.cos_a[b], beams.sin_a[b], 0.0);
     double r = BeamRange(world, origin, d, params.range_max_m);
     // Noise only on real returns: "no return" and "out of range" are flags, not distances.
     if (r > 0.0 && r < params.range_max_m) {
-      r = std::clamp(r + params.range_sigma_m * rng.Gaussian(), 1e-3, std::nextafter(params.range_max_m, 0.0));
+      r = std::clamp(r + params.range_sigma_m * rng.Gaussian(), 1e-3, below_max_m);
     }
     scan.ranges_m[static_cast<std::size_t>(i)] = static_cast<float>(r);
   }
