@@ -122,8 +122,9 @@ int RunEvalTrajectory(const EvalTrajectoryArgs& args) {
                                .Int("truth_poses", result.truth_poses)
                                .Int("matched", static_cast<std::int64_t>(association.pairs.size()))
                                .Int("unmatched", association.unmatched)
-                               .Num("first_unmatched_s", association.unmatched > 0 ? UsToSeconds(association.first_unmatched_time_us) : 0.0)
-                               .Num("stamp_offset_s_max", UsToSeconds(association.stamp_offset_us_max))
+                               // Stamps as integer microseconds: exact, as in the TUM files.
+                               .Int("first_unmatched_us", association.unmatched > 0 ? association.first_unmatched_time_us : 0)
+                               .Int("stamp_offset_us_max", association.stamp_offset_us_max)
                                .Raw("T_truth_estimate", PoseJson(result.T_truth_estimate))
                                .Raw("T_truth_estimate_anchored", PoseJson(result.T_truth_estimate_anchored))
                                .Raw("aligned", FiguresJson(result.aligned))
