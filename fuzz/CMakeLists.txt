@@ -9,6 +9,7 @@ function(adit_add_fuzzer name)
 endfunction()
 
 adit_add_fuzzer(frame_log adit_io)
+adit_add_fuzzer(tum adit_io)
 adit_add_fuzzer(carmen adit_import)
 adit_add_fuzzer(params adit_core)
 adit_add_fuzzer(core adit_core)

@@ -72,6 +72,11 @@ int main(int argc, char** argv) {
   relations->add_option("TRAJECTORY", eval_args.trajectory, "TUM trajectory")->required()->check(CLI::ExistingFile);
   relations->add_option("RELATIONS", eval_args.relations, "relations file")->required()->check(CLI::ExistingFile);
   relations->add_option("--max-duration-s", eval_args.max_duration_s, "only relations with |t2 - t1| <= this (0: all)")->capture_default_str();
+  EvalTrajectoryArgs trajectory_args;
+  CLI::App* trajectory = eval->add_subcommand("trajectory", "absolute trajectory error (2-D; aligned by a rigid fit, anchored at the first pose, unaligned) of a TUM trajectory against a TUM ground truth, as JSON");
+  trajectory->add_option("ESTIMATED", trajectory_args.estimated, "TUM trajectory")->required()->check(CLI::ExistingFile);
+  trajectory->add_option("TRUTH", trajectory_args.truth, "TUM ground truth (e.g. adit run's truth.tum)")->required()->check(CLI::ExistingFile);
+  trajectory->add_option("--stamp-tolerance-s", trajectory_args.stamp_tolerance_s, "pair each estimated pose with the truth pose nearest in time within this")->capture_default_str();
 
 #ifdef ADIT_HAVE_RUN
   RunArgs run_args;
@@ -127,5 +132,6 @@ int main(int argc, char** argv) {
   if (*render) return RunRender(render_args);
 #endif
   if (*relations) return RunEvalRelations(eval_args);
+  if (*trajectory) return RunEvalTrajectory(trajectory_args);
   return 2;
 }

@@ -57,6 +57,10 @@ std::string TumText(const std::vector<StampedPose>& trajectory) {
   return out;
 }
 
+namespace {
+constexpr double kTumStampSecondsMax = 9e9;
+}  // namespace
+
 Outcome<std::vector<StampedPose>> ParseTum(std::string_view text, const std::string& name) {
   std::vector<StampedPose> trajectory;
   std::int64_t line_number = 0;
@@ -75,6 +79,8 @@ Outcome<std::vector<StampedPose>> ParseTum(std::string_view text, const std::str
     for (int i = 0; i < 8; ++i) {
       if (!ParseFiniteDouble(words[i], &v[i])) return Error{where + "field " + std::to_string(i + 1) + " is not a finite number"};
     }
+    // Microseconds well inside an int64 (llround of anything larger is unspecified): |t| <= 9e9 s.
+    if (!(std::abs(v[0]) <= kTumStampSecondsMax)) return Error{where + "time stamp " + std::string(words[0]) + " s is out of range (|t| <= 9e9 s)"};
     // Yaw of the quaternion (ZYX Euler), valid for any tilt; for a planar pose exact.
     const double qx = v[4], qy = v[5], qz = v[6], qw = v[7];
     const double yaw_rad = std::atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz));

@@ -41,6 +41,11 @@ TEST_CASE("tum: parse gives back times exactly and yaws to rounding") {
   Outcome<std::vector<StampedPose>> bad = ParseTum("1 2 3\n", "t.tum");
   REQUIRE_FALSE(bad.ok());
   CHECK(bad.error().message.find("t.tum:1:") == 0);
+  // A stamp whose microseconds overflow (or lose exactness in) the integer time: an error.
+  Outcome<std::vector<StampedPose>> far = ParseTum("0 0 0 0 0 0 0 1\n1e300 0 0 0 0 0 0 1\n", "t.tum");
+  REQUIRE_FALSE(far.ok());
+  CHECK(far.error().message.find("t.tum:2: time stamp 1e300 s is out of range") == 0);
+  CHECK(ParseTum("-8.9e9 0 0 0 0 0 0 1\n", "t.tum").ok());
 }
 
 TEST_CASE("pgm: P5 header then rows from the top") {
