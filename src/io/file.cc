@@ -10,6 +10,13 @@ Outcome<std::string> ReadFile(const std::string& path) {
   std::FILE* file = std::fopen(path.c_str(), "rb");
   if (file == nullptr) return Error{path + ": cannot open: " + std::strerror(errno)};
   std::string contents;
+  // Sized once: grown by append, a 292 MB frame log (the report hashes it) was copied about
+  // twice over, ~10 % of a closed-loop Mathies run (helper-23's profile).
+  if (std::fseek(file, 0, SEEK_END) == 0) {
+    const long size = std::ftell(file);
+    if (size > 0) contents.reserve(static_cast<std::size_t>(size));
+    std::rewind(file);
+  }
   char buffer[1 << 16];
   std::size_t n;
   while ((n = std::fread(buffer, 1, sizeof(buffer), file)) > 0) contents.append(buffer, n);
