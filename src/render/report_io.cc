@@ -1,6 +1,11 @@
 // WriteMissionReport and HashFolder (report.h): the file side of the report.
 #include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
+#include <string_view>
+#include <vector>
 
 #include "io/file.h"
 #include "io/text_fields.h"
@@ -105,6 +110,31 @@ ReportRequest FindReportInputs(const std::string& dir) {
   return request;
 }
 
+namespace {
+
+// Size and SHA-256 of one file, read 1 MiB at a time: the Mathies frame log is 292 MB, and
+// read whole it was copied and page-faulted into memory only to be hashed.
+Status HashFile(const std::string& path, ProductFile* file) {
+  std::FILE* in = std::fopen(path.c_str(), "rb");
+  if (in == nullptr) return Error{path + ": cannot open: " + std::strerror(errno)};
+  Sha256 sha;
+  std::vector<char> buffer(1 << 20);
+  std::int64_t bytes = 0;
+  std::size_t n = 0;
+  while ((n = std::fread(buffer.data(), 1, buffer.size(), in)) > 0) {
+    sha.Update(std::string_view(buffer.data(), n));
+    bytes += static_cast<std::int64_t>(n);
+  }
+  const bool failed = std::ferror(in) != 0;
+  std::fclose(in);
+  if (failed) return Error{path + ": read failed"};
+  file->bytes = bytes;
+  file->sha256 = sha.HexDigest();
+  return std::nullopt;
+}
+
+}  // namespace
+
 Outcome<std::vector<ProductFile>> HashFolder(const std::string& dir, const std::vector<std::string>& skip) {
   std::vector<ProductFile> files;
   std::error_code ec;
@@ -119,10 +149,7 @@ Outcome<std::vector<ProductFile>> HashFolder(const std::string& dir, const std::
   }
   std::sort(files.begin(), files.end(), [](const ProductFile& a, const ProductFile& b) { return a.name < b.name; });
   for (ProductFile& f : files) {
-    Outcome<std::string> bytes = ReadFile(dir + "/" + f.name);
-    if (!bytes.ok()) return bytes.error();
-    f.bytes = static_cast<std::int64_t>(bytes.value().size());
-    f.sha256 = Sha256Hex(bytes.value());
+    if (Status st = HashFile(dir + "/" + f.name, &f)) return *st;
   }
   return files;
 }

@@ -58,28 +58,45 @@ void Compress(const unsigned char* block, std::array<std::uint32_t, 8>* state) {
 
 }  // namespace
 
-std::string Sha256Hex(std::string_view bytes) {
-  std::array<std::uint32_t, 8> state = {0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-                                        0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19};
+void Sha256::Update(std::string_view bytes) {
   const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
-  const std::size_t full = bytes.size() / 64;
-  for (std::size_t i = 0; i < full; ++i) Compress(data + 64 * i, &state);
+  std::size_t n = bytes.size();
+  total_bytes_ += n;
+  if (block_size_ > 0) {  // complete the unfinished block first
+    while (n > 0 && block_size_ < 64) {
+      block_[block_size_++] = *data++;
+      --n;
+    }
+    if (block_size_ < 64) return;
+    Compress(block_, &state_);
+    block_size_ = 0;
+  }
+  for (; n >= 64; data += 64, n -= 64) Compress(data, &state_);
+  for (std::size_t i = 0; i < n; ++i) block_[block_size_++] = data[i];
+}
+
+std::string Sha256::HexDigest() {
   // Sec. 5.1.1 padding: 0x80, zeros, then the length in bits as a big-endian 64-bit number.
   unsigned char tail[128] = {};
-  const std::size_t rest = bytes.size() - 64 * full;
-  for (std::size_t i = 0; i < rest; ++i) tail[i] = data[64 * full + i];
-  tail[rest] = 0x80;
-  const std::size_t tail_size = rest + 1 + 8 <= 64 ? 64 : 128;
-  const std::uint64_t bits = static_cast<std::uint64_t>(bytes.size()) * 8;
+  for (std::size_t i = 0; i < block_size_; ++i) tail[i] = block_[i];
+  tail[block_size_] = 0x80;
+  const std::size_t tail_size = block_size_ + 1 + 8 <= 64 ? 64 : 128;
+  const std::uint64_t bits = total_bytes_ * 8;
   for (int i = 0; i < 8; ++i) tail[tail_size - 1 - i] = static_cast<unsigned char>(bits >> (8 * i));
-  for (std::size_t i = 0; i < tail_size; i += 64) Compress(tail + i, &state);
+  for (std::size_t i = 0; i < tail_size; i += 64) Compress(tail + i, &state_);
   static const char kHex[] = "0123456789abcdef";
   std::string hex;
   hex.reserve(64);
-  for (std::uint32_t word : state) {
+  for (std::uint32_t word : state_) {
     for (int shift = 28; shift >= 0; shift -= 4) hex.push_back(kHex[(word >> shift) & 0xf]);
   }
   return hex;
+}
+
+std::string Sha256Hex(std::string_view bytes) {
+  Sha256 sha;
+  sha.Update(bytes);
+  return sha.HexDigest();
 }
 
 }  // namespace adit::render

@@ -33,5 +33,19 @@ TEST_CASE("SHA-256 at the padding boundaries agrees with hashlib") {
   CHECK(Sha256Hex(Pattern(1000)) == "1e9bc38cbf860b9ec31918b065f9b52476c549a782e0e7990bed8ce3868d2371");
 }
 
+TEST_CASE("sha256 in pieces: any split gives the digest of the whole") {
+  const std::string whole = Pattern(1000);
+  const std::string expected = "1e9bc38cbf860b9ec31918b065f9b52476c549a782e0e7990bed8ce3868d2371";
+  for (std::size_t piece : {1, 3, 63, 64, 65, 127, 999}) {
+    Sha256 sha;
+    for (std::size_t at = 0; at < whole.size(); at += piece) sha.Update(std::string_view(whole).substr(at, piece));
+    INFO("pieces of " << piece);
+    CHECK(sha.HexDigest() == expected);
+  }
+  Sha256 none;
+  none.Update("");
+  CHECK(none.HexDigest() == "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+}
+
 }  // namespace
 }  // namespace adit::render
