@@ -84,6 +84,8 @@ Outcome<std::vector<StampedPose>> ParseTum(std::string_view text, const std::str
     // Yaw of the quaternion (ZYX Euler), valid for any tilt; for a planar pose exact.
     const double qx = v[4], qy = v[5], qz = v[6], qw = v[7];
     const double yaw_rad = std::atan2(2.0 * (qw * qz + qx * qy), 1.0 - 2.0 * (qy * qy + qz * qz));
+    // Finite fields can still overflow here (1e200 * 1e200 - ...): no yaw, not a pose.
+    if (!std::isfinite(yaw_rad)) return Error{where + "the quaternion (fields 5-8) gives no finite yaw"};
     trajectory.push_back({SecondsToUs(v[0]), Pose2{v[1], v[2], yaw_rad}});
   }
   return trajectory;

@@ -46,6 +46,10 @@ TEST_CASE("tum: parse gives back times exactly and yaws to rounding") {
   REQUIRE_FALSE(far.ok());
   CHECK(far.error().message.find("t.tum:2: time stamp 1e300 s is out of range") == 0);
   CHECK(ParseTum("-8.9e9 0 0 0 0 0 0 1\n", "t.tum").ok());
+  // Finite fields whose products overflow (inf - inf): no yaw, an error, never a NaN pose.
+  Outcome<std::vector<StampedPose>> huge = ParseTum("0 0 0 0 -1e200 1e200 1e200 1e200\n", "t.tum");
+  REQUIRE_FALSE(huge.ok());
+  CHECK(huge.error().message.find("t.tum:1: the quaternion") == 0);
 }
 
 TEST_CASE("pgm: P5 header then rows from the top") {
