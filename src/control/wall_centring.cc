@@ -45,6 +45,18 @@ std::optional<Line> FitLine(const std::vector<Point2>& points, const WallCentrin
   return line;
 }
 
+// Steps 1 and 6: the returns along_min_m..along_max_m ahead and side_min_m..side_max_m to
+// the side, left and right.
+void SidePoints(const LaserScan& scan, const MountPose& T_base_sensor, double along_min_m, double along_max_m,
+                double side_min_m, double side_max_m, std::vector<Point2>* left, std::vector<Point2>* right) {
+  for (const Point2& p : ScanPointsInBase(scan, T_base_sensor)) {
+    if (p.x_m < along_min_m || p.x_m > along_max_m) continue;
+    const double side_m = std::abs(p.y_m);
+    if (side_m < side_min_m || side_m > side_max_m) continue;
+    (p.y_m > 0.0 ? left : right)->push_back(p);
+  }
+}
+
 // Step 6 for one side: the innermost point of each bin_m slice along x, a first fit, then
 // again without the points farther than trim_m from it, judged by step 2's rules with
 // narrow_points_min points.
@@ -104,12 +116,8 @@ std::optional<WallCentring> MeasureWallCentring(const LaserScan& scan, const Mou
                                                 const WallCentringParams& params,
                                                 std::optional<double> width_hint_m) {
   std::vector<Point2> left, right;
-  for (const Point2& p : ScanPointsInBase(scan, T_base_sensor)) {
-    if (p.x_m < params.along_m_min || p.x_m > params.along_m_max) continue;
-    const double side_m = std::abs(p.y_m);
-    if (side_m < params.side_m_min || side_m > params.side_m_max) continue;
-    (p.y_m > 0.0 ? left : right).push_back(p);
-  }
+  SidePoints(scan, T_base_sensor, params.along_m_min, params.along_m_max, params.side_m_min, params.side_m_max, &left,
+             &right);
   const std::optional<Line> l = FitLine(left, params);
   const std::optional<Line> r = FitLine(right, params);
   WallCentring centring;
@@ -132,12 +140,8 @@ std::optional<WallCentring> MeasureWallCentring(const LaserScan& scan, const Mou
 std::optional<WallCentring> MeasureNarrowPassage(const LaserScan& scan, const MountPose& T_base_sensor,
                                                const WallCentringParams& params, double vehicle_width_m) {
   std::vector<Point2> left, right;
-  for (const Point2& p : ScanPointsInBase(scan, T_base_sensor)) {
-    if (p.x_m < params.narrow_m_min || p.x_m > params.narrow_m_max) continue;
-    const double side_m = std::abs(p.y_m);
-    if (side_m < params.side_m_min || side_m > params.narrow_side_m_max) continue;
-    (p.y_m > 0.0 ? left : right).push_back(p);
-  }
+  SidePoints(scan, T_base_sensor, params.narrow_m_min, params.narrow_m_max, params.side_m_min, params.narrow_side_m_max,
+             &left, &right);
   double l_from = 0.0, l_to = 0.0, r_from = 0.0, r_to = 0.0;
   const std::optional<Line> l = FitInnerWall(left, params, &l_from, &l_to);
   const std::optional<Line> r = FitInnerWall(right, params, &r_from, &r_to);
