@@ -287,11 +287,17 @@ MountPose Core::TravelFrameRear() const {
 
 // Step 6 on the rear laser, measured in the travel frame and turned back: across the drift
 // left and right swap, so the offset changes sign; the walls' direction, a line's, is the same.
+// Only while the rear is still between the walls (they start within kBehindInsideM of the
+// rear bumper): once out, the passage seen behind must not hold the vehicle on its axis where
+// the path turns away.
+constexpr double kBehindInsideM = 0.3;
+
 std::optional<WallCentring> Core::NarrowPassageBehind() const {
   if (!last_rear_scan_) return std::nullopt;
   std::optional<WallCentring> behind =
       MeasureNarrowPassage(*last_rear_scan_, TravelFrameRear(), params_.wall_centring, params_.vehicle.width_m);
-  if (behind) behind->offset_m = -behind->offset_m;
+  if (!behind || behind->along_from_m > 0.5 * params_.vehicle.length_m + kBehindInsideM) return std::nullopt;
+  behind->offset_m = -behind->offset_m;
   return behind;
 }
 
