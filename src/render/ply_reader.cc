@@ -294,6 +294,13 @@ Outcome<PlyModel> ParsePly(std::string_view bytes, const std::string& name) {
       return Error{name + ": element '" + e.name + "' claims " + std::to_string(e.count) + " entries in " +
                    std::to_string(reader.remaining()) + " bytes"};
     }
+    // An element without properties holds no bytes, so the check above bounds nothing:
+    // skipping a count of 9e15 such entries one by one hung (render_ply_fuzz). As the mapping
+    // reader (mapping/ply.cc) says, that is a malformed file.
+    if (e.properties.empty()) {
+      if (e.count == 0) continue;
+      return Error{name + ": element '" + e.name + "' has entries but no properties"};
+    }
     std::string why;
     if (e.name == "vertex" && !have_vertices) {
       why = ReadVertices(e, &reading);

@@ -69,6 +69,15 @@ TEST_CASE("malformed PLY is an error naming why") {
   CHECK(why("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n"
             "nan 0 0\n")
             .find("malformed") != std::string::npos);
+  // An element with entries but no properties holds no bytes: an error at once, not a loop
+  // over its count (render_ply_fuzz found 9e15 such entries hang the reader; the corpus has
+  // that file, fuzz/corpus/render_ply/no_properties_huge_count.ply).
+  CHECK(why("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+            "element junk 1000\nend_header\n0 0 0\n")
+            .find("element 'junk' has entries but no properties") != std::string::npos);
+  // With no entries it is harmless.
+  CHECK(why("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+            "element junk 0\nend_header\n0 0 0\n") == "ok");
 }
 
 TEST_CASE("PGM: P5 with comments, maxval scaling, and errors") {
