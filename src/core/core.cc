@@ -113,11 +113,13 @@ void Core::Route(const Frame& frame, Observation* obs, StepOutput* out) {
     if (horizontal_laser_id_ && scan->sensor_id == *horizontal_laser_id_) {
       last_horizontal_scan_ = *scan;
       RefreshReflexPoints();
+      RefreshFrontWalls();
       obs->horizontal_laser_frame = true;
       if (slam_) Localise(*scan, out);
     } else if (rear_laser_id_ && scan->sensor_id == *rear_laser_id_) {
       last_rear_scan_ = *scan;
       RefreshReflexPoints();
+      RefreshRearWalls();
     }
   } else if (const auto* tilt = std::get_if<TiltScan>(&frame.data)) {
     obs->tilt_frame = true;
@@ -198,14 +200,13 @@ void Core::PlanAfterSweep(const Observation& obs, SupervisorOutput* decision, St
   // when both are seen, else the corridor line of the recent positions.
   request.grid_yaw_rad = corridor_yaw_rad;
   if (params_.wall_centring.enabled && last_horizontal_scan_) {
-    const auto walls = MeasureWallCentring(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring);
+    const std::optional<WallCentring>& walls = front_walls_;
     if (walls && !walls->one_sided) request.grid_yaw_rad = pose->yaw_rad + walls->corridor_yaw_rad;
     // The squeeze (nav/navigator.h step 3): a narrow passage the laser measures, beside or ahead.
     if (walls && !walls->one_sided && walls->width_m <= params_.wall_centring.narrow_width_m_max) {
       request.narrow_width_m = walls->width_m;
-    } else if (const auto ahead = MeasureNarrowPassage(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring,
-                                                     params_.vehicle.width_m)) {
-      request.narrow_width_m = ahead->width_m;
+    } else if (front_passage_) {
+      request.narrow_width_m = front_passage_->width_m;
     }
   }
   nav::NavPlan plan;
@@ -245,8 +246,7 @@ void Core::PlanAfterSweep(const Observation& obs, SupervisorOutput* decision, St
 double Core::WallOffsetForBreadcrumb(const Pose2& pose) const {
   const double none = std::numeric_limits<double>::quiet_NaN();
   if (!params_.wall_centring.enabled || !last_horizontal_scan_ || !route_.WouldRecord(pose)) return none;
-  const auto centring = MeasureWallCentring(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring);
-  return centring ? centring->offset_m : none;
+  return front_walls_ ? front_walls_->offset_m : none;
 }
 
 // Between two walls closer than narrow_width_m_max the walls seen now steer, not the plan
@@ -259,14 +259,13 @@ double Core::WallOffsetForBreadcrumb(const Pose2& pose) const {
 void Core::SteerByNarrowWalls(const Pose2& T_odom_base, Command* command) const {
   if (!params_.wall_centring.enabled || !last_horizontal_scan_ || command->stop || !(command->speed_mps > 0.0)) return;
   const WallCentringParams& walls = params_.wall_centring;
-  const auto beside = MeasureWallCentring(*last_horizontal_scan_, T_base_horizontal_, walls);
+  const std::optional<WallCentring>& beside = front_walls_;
   if (beside && !beside->one_sided && beside->width_m <= walls.narrow_width_m_max) {
     command->curvature_inv_m = ForwardCentringCurvature(*beside, walls);
     return;
   }
-  const auto passage = MeasureNarrowPassage(*last_horizontal_scan_, T_base_horizontal_, walls, params_.vehicle.width_m);
-  if (passage && PathEntersPassage(path_.points, T_odom_base, *passage)) {
-    command->curvature_inv_m = ForwardCentringCurvature(*passage, walls);
+  if (front_passage_ && PathEntersPassage(path_.points, T_odom_base, *front_passage_)) {
+    command->curvature_inv_m = ForwardCentringCurvature(*front_passage_, walls);
     return;
   }
   // Near the exit the front laser sees the open drift, but the rear half of the vehicle is
@@ -293,9 +292,7 @@ MountPose Core::TravelFrameRear() const {
 constexpr double kBehindInsideM = 0.3;
 
 std::optional<WallCentring> Core::NarrowPassageBehind() const {
-  if (!last_rear_scan_) return std::nullopt;
-  std::optional<WallCentring> behind =
-      MeasureNarrowPassage(*last_rear_scan_, TravelFrameRear(), params_.wall_centring, params_.vehicle.width_m);
+  std::optional<WallCentring> behind = rear_passage_;
   if (!behind || behind->along_from_m > 0.5 * params_.vehicle.length_m + kBehindInsideM) return std::nullopt;
   behind->offset_m = -behind->offset_m;
   return behind;
@@ -398,6 +395,21 @@ void Core::CountReflexStop() {
     reflex_anchor_ = here;
     reflex_stops_here_ = 1;
   }
+}
+
+void Core::RefreshFrontWalls() {
+  front_walls_.reset();
+  front_passage_.reset();
+  if (!params_.wall_centring.enabled || !last_horizontal_scan_) return;
+  front_walls_ = MeasureWallCentring(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring);
+  front_passage_ =
+      MeasureNarrowPassage(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring, params_.vehicle.width_m);
+}
+
+void Core::RefreshRearWalls() {
+  rear_passage_.reset();
+  if (!params_.wall_centring.enabled || !last_rear_scan_) return;
+  rear_passage_ = MeasureNarrowPassage(*last_rear_scan_, TravelFrameRear(), params_.wall_centring, params_.vehicle.width_m);
 }
 
 // The reflex's returns in the base frame: the front laser's, then the rear's. Made when a

@@ -62,6 +62,8 @@ class Core {
   void Route(const Frame& frame, Observation* obs, StepOutput* out);
   void Localise(const LaserScan& scan, StepOutput* out);
   void RefreshReflexPoints();
+  void RefreshFrontWalls();
+  void RefreshRearWalls();
   void TakeOdometry(const Odometry& odom);
   std::optional<Pose2> CurrentPose() const;
   void AfterDecision(const Observation& obs, SupervisorOutput* decision, StepOutput* out);
@@ -111,6 +113,11 @@ class Core {
   std::optional<LaserScan> last_horizontal_scan_;
   std::optional<LaserScan> last_rear_scan_;    // the rear laser's: the reflex's view behind
   std::vector<Point2> reflex_points_base_;     // both scans' returns, base frame (RefreshReflexPoints)
+  // The walls of the latest scans (RefreshFrontWalls / RefreshRearWalls), measured when a scan
+  // arrives, not at every step that reads them; nullopt also when wall centring is off.
+  std::optional<WallCentring> front_walls_;    // MeasureWallCentring, no width hint
+  std::optional<WallCentring> front_passage_;  // MeasureNarrowPassage
+  std::optional<WallCentring> rear_passage_;   // MeasureNarrowPassage in the travel frame, not yet turned back
   bool route_start_reached_ = false;           // retract: the route follower passed the start
   std::optional<double> corridor_width_m_;  // the retract's last two-sided wall measurement
   bool reflex_active_ = false;  // to report reflex stops once, not on every step
