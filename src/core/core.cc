@@ -12,10 +12,12 @@
 #include "control/scan_points.h"
 #include "io/frame_validate.h"
 #include "nav/corridor_direction.h"
+#include "slam/point_cloud2.h"
 
 namespace adit {
 
-Core::Core(const CoreParams& params, const SensorTable& sensors) : params_(params), sensors_(sensors) {
+Core::Core(const CoreParams& params, const SensorTable& sensors)
+    : params_(params), sensors_(sensors), homing_(params.homing) {
   std::string why;
   ADIT_CHECK(params_.IsValid(&why));
   // The first horizontal laser facing forwards drives SLAM, the watchdog and the explore
@@ -50,10 +52,17 @@ Core::Core(const CoreParams& params, const SensorTable& sensors) : params_(param
 // Only one source ever feeds a mission, so breadcrumbs, plans and the exit use one frame.
 // (SLAM first would hold the corridor better over long retracts, but in a featureless drift
 // Slam2d under-reports the distance driven -- docs/vertical-slam.md -- so not yet.)
-std::optional<Pose2> Core::CurrentPose() const {
+std::optional<Pose2> Core::RawPose() const {
   if (std::optional<Pose2> pose = odometry_.T_odom_base()) return pose;
   if (slam_ && slam_has_pose_) return slam_->T_map_base();
   return std::nullopt;
+}
+
+// The raw pose through homing's correction (the identity until a match near the start).
+std::optional<Pose2> Core::CurrentPose() const {
+  const std::optional<Pose2> raw = RawPose();
+  if (!raw) return std::nullopt;
+  return homing_.Correct(*raw);
 }
 
 StepOutput Core::Step(const Frame& frame) {
@@ -116,10 +125,12 @@ void Core::Route(const Frame& frame, Observation* obs, StepOutput* out) {
       RefreshFrontWalls();
       obs->horizontal_laser_frame = true;
       if (slam_) Localise(*scan, out);
+      Home(false, out);
     } else if (rear_laser_id_ && scan->sensor_id == *rear_laser_id_) {
       last_rear_scan_ = *scan;
       RefreshReflexPoints();
       RefreshRearWalls();
+      Home(true, out);
     }
   } else if (const auto* tilt = std::get_if<TiltScan>(&frame.data)) {
     obs->tilt_frame = true;
@@ -133,6 +144,25 @@ void Core::Route(const Frame& frame, Observation* obs, StepOutput* out) {
   } else if (const auto* op = std::get_if<OperatorCommand>(&frame.data)) {
     obs->operator_action = op->action;
   }
+}
+
+// Homing (core/start_homing.h) on a scan's arrival: while still at the start, the scan joins
+// the start's reference; in retract, a match when due -- on the rear laser's scans when there
+// is one (it faces the way out, and the face behind the start), else on the front one's.
+void Core::Home(bool rear, StepOutput* out) {
+  const std::optional<Pose2> raw = RawPose();
+  if (!params_.homing.enabled || !raw) return;
+  const double odometer_m = odometry_.odometer_m();
+  if (odometer_m < StartHoming::kStillM) {
+    homing_.ObserveStart(rear ? ScanToPointCloud(*last_rear_scan_, T_base_rear_)
+                              : ScanToPointCloud(*last_horizontal_scan_, T_base_horizontal_),
+                         rear, *raw, odometer_m);
+  }
+  const bool trigger = rear_laser_id_.has_value() == rear;
+  if (supervisor_.state != MissionState::kRetract || !trigger || !homing_.Due(*raw, odometer_m)) return;
+  const PointCloud2 front = last_horizontal_scan_ ? ScanToPointCloud(*last_horizontal_scan_, T_base_horizontal_) : PointCloud2{};
+  const PointCloud2 back = last_rear_scan_ ? ScanToPointCloud(*last_rear_scan_, T_base_rear_) : PointCloud2{};
+  for (Event& event : homing_.Update(front, back, *raw, odometer_m)) out->events.push_back(std::move(event));
 }
 
 void Core::Localise(const LaserScan& scan, StepOutput* out) {
@@ -155,6 +185,9 @@ void Core::AfterDecision(const Observation& obs, SupervisorOutput* decision, Ste
   for (std::size_t i = 0; i < decision->changes.size(); ++i) {
     const StateChange& change = decision->changes[i];
     if (change.to == MissionState::kScan) sweep_.Clear();
+    if (change.to == MissionState::kRetract) {
+      if (const std::optional<Pose2> raw = RawPose()) homing_.BeginRetract(route_.route(), *raw, odometry_.odometer_m());
+    }
     if (change.to != MissionState::kExplore && path_active_) {
       path_active_ = false;
       path_wanted_ = std::string("left explore for ") + MissionStateName(change.to);

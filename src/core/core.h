@@ -18,7 +18,8 @@
 // set and a pose exists: tilt lines that arrive in scan build the sweep's cloud (step 2);
 // when a sweep ends (T13, T14) the core plans at once, after step 3 -- a path to follow in
 // explore, or, if no path exists, explore -> blocked (T16) with the planner's reason; T17
-// then drives out. In explore without a path (none yet, done, lost) the core stops and
+// then drives out. Near the start the retract's scans are matched to the start's first ones
+// (core/start_homing.h); an accepted match corrects the pose from then on. In explore without a path (none yet, done, lost) the core stops and
 // asks for a sweep (Observation::path_wanted -> T12).
 // With slam_enabled, step 2 also feeds odometry and horizontal scans to Slam2d; its pose
 // estimate (T_map_base) and loop closures go into the output. Graph optimisation happens
@@ -40,6 +41,7 @@
 #include "core/command_odometry.h"
 #include "core/core_params.h"
 #include "core/odometry_tracker.h"
+#include "core/start_homing.h"
 #include "mission/supervisor.h"
 #include "nav/navigator.h"
 #include "nav/path_follower.h"
@@ -65,6 +67,8 @@ class Core {
   void RefreshFrontWalls();
   void RefreshRearWalls();
   void TakeOdometry(const Odometry& odom);
+  void Home(bool rear, StepOutput* out);
+  std::optional<Pose2> RawPose() const;
   std::optional<Pose2> CurrentPose() const;
   void AfterDecision(const Observation& obs, SupervisorOutput* decision, StepOutput* out);
   void PlanAfterSweep(const Observation& obs, SupervisorOutput* decision, StepOutput* out);
@@ -90,6 +94,7 @@ class Core {
   OdometryTracker odometry_;
   std::optional<CommandOdometry> command_odometry_;  // params.command_odometry and no odometry sensor
   RouteRecorder route_;
+  StartHoming homing_;  // the retract's end measured against the start's scans
   SpeedRamp ramp_;
   std::unique_ptr<slam::Slam2d> slam_;  // only with params.slam_enabled
   bool slam_has_pose_ = false;          // a scan has reached slam_

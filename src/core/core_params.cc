@@ -18,7 +18,9 @@ bool GroupValid(const char* group, const P& params, std::string* why) {
 bool CoreParams::IsValid(std::string* why) const {
   return GroupValid("vehicle", vehicle, why) && GroupValid("supervisor", supervisor, why) &&
          GroupValid("reflex", reflex, why) && GroupValid("gap_follower", gap_follower, why) &&
-         GroupValid("route", route, why) && GroupValid("wall_centring", wall_centring, why) && GroupValid("nav", nav, why) && GroupValid("limits", limits, why) && GroupValid("slam", slam, why);
+         GroupValid("route", route, why) && GroupValid("homing", homing, why) &&
+         GroupValid("wall_centring", wall_centring, why) && GroupValid("nav", nav, why) &&
+         GroupValid("limits", limits, why) && GroupValid("slam", slam, why);
 }
 
 Outcome<CoreParams> ParseCoreParams(const std::string& yaml_text, const std::string& name) {

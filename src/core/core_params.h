@@ -11,6 +11,7 @@
 #include "control/route_follower.h"
 #include "control/safety_reflex.h"
 #include "control/wall_centring.h"
+#include "core/start_homing.h"
 #include "mission/mission_params.h"
 #include "nav/navigator.h"
 #include "slam/slam2d.h"
@@ -23,6 +24,7 @@ struct CoreParams {
   ReflexParams reflex;
   GapFollowerParams gap_follower;
   RouteParams route;
+  HomingParams homing;
   WallCentringParams wall_centring;
   nav::NavigatorParams nav;
   CommandLimitsParams limits;
@@ -44,6 +46,7 @@ struct CoreParams {
     v.Group("reflex", reflex, "safety reflex: the stopping envelope's margins");
     v.Group("gap_follower", gap_follower, "explore without the planner (no tilt laser, no pose, nav off): widest free gap");
     v.Group("route", route, "retract behaviour: reverse along the breadcrumbs of the way in");
+    v.Group("homing", homing, "retract: near the start, match the scans to the start's own (odometry drifts along the drift)");
     v.Group("wall_centring", wall_centring, "retract: keep to the middle between the side walls (odometry drifts)");
     v.Group("nav", nav, "explore with the planner: sweep -> terrain -> C-space -> A* -> PD follower (docs/navigation.md)");
     v.Group("limits", limits, "command limits applied last: speed ramp");
