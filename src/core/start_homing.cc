@@ -23,12 +23,40 @@ bool HomingParams::IsValid(std::string* why) const {
   return true;
 }
 
+namespace {
+
+// Step 1's reference is the walls as lines, not as the laser's samples: consecutive returns
+// less than kJoinM apart are joined by points every kFillM. A scan samples a wall densely
+// near the laser and metres apart at grazing incidence, and a match scores by points that
+// land near reference points -- so on the samples alone it slid the scan's dense near part
+// onto the reference's, towards the start (rails seed 1: 3.3 m, with 75 % of the points
+// fitting), and only the face behind said otherwise.
+constexpr double kJoinM = 1.0;
+constexpr double kFillM = 0.05;
+
+PointCloud2 JoinedWalls(const PointCloud2& scan) {
+  PointCloud2 joined;
+  for (int i = 0; i < scan.size(); ++i) {
+    const Eigen::Vector2d& a = scan.points_m[i];
+    joined.points_m.push_back(a);
+    if (i + 1 == scan.size()) break;
+    const Eigen::Vector2d step = scan.points_m[i + 1] - a;
+    const double gap_m = step.norm();
+    if (!(gap_m <= kJoinM)) continue;
+    const int fills = static_cast<int>(gap_m / kFillM);
+    for (int k = 1; k < fills; ++k) joined.points_m.push_back(a + step * (static_cast<double>(k) / fills));
+  }
+  return joined;
+}
+
+}  // namespace
+
 void StartHoming::ObserveStart(const PointCloud2& scan_base, bool rear, const Pose2& T_odom_base, double odometer_m) {
   if (odometer_m >= kStillM) return;
   bool& have = rear ? have_rear_ : have_front_;
   if (have) return;
   if (!have_front_ && !have_rear_) start_ = T_odom_base;
-  AppendTransformed(scan_base, T_odom_base, &reference_);
+  AppendTransformed(JoinedWalls(scan_base), T_odom_base, &reference_);
   have = true;
 }
 

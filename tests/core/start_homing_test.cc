@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
 #include <vector>
 
 #include "core/start_homing.h"
@@ -151,6 +154,43 @@ TEST_CASE("homing: a match where the face behind the start is in view moves the 
   const Pose2 pose = homing.Correct(odometry);
   CHECK(std::hypot(pose.x_m - truth.x_m, pose.y_m - truth.y_m) < 0.05);
   CHECK(std::abs(pose.yaw_rad - truth.yaw_rad) < 0.01);
+}
+
+TEST_CASE("homing: the reference's walls are lines, so a match does not slide towards the start") {
+  // rails seed 1's real scans (fixtures/homing/rails_seed1_match.txt says how they were
+  // taken): the vehicle ~3.6 m from the start, odometry 0.35 m short. On the laser's samples
+  // alone the match put it 0.31 m from the start with 75 % of the points fitting: the scans'
+  // dense near parts on each other. The right answer is within handover_m, so the pose stays.
+  std::ifstream in(std::string(ADIT_SOURCE_DIR) + "/fixtures/homing/rails_seed1_match.txt");
+  REQUIRE(in.good());
+  PointCloud2 start_front, start_rear, front, rear;
+  Pose2 odometry;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    std::string tag;
+    fields >> tag;
+    double x = 0.0, y = 0.0;
+    if (tag == "#") {
+      std::string kind;
+      fields >> kind;
+      if (kind == "match") fields >> tag >> odometry.x_m >> odometry.y_m >> odometry.yaw_rad;
+      continue;
+    }
+    fields >> x >> y;
+    PointCloud2* cloud = tag == "start_front" ? &start_front : tag == "start_rear" ? &start_rear : tag == "front" ? &front : &rear;
+    cloud->points_m.emplace_back(x, y);
+  }
+  REQUIRE(start_front.size() > 150);
+  REQUIRE(rear.size() > 150);
+  StartHoming homing{HomingParams{}};
+  homing.ObserveStart(start_rear, true, Pose2{}, 0.0);
+  homing.ObserveStart(start_front, false, Pose2{}, 0.0);
+  homing.BeginRetract(StraightRoute(60.0), Pose2{60.0, 0.0, 0.0}, 60.0);
+  const double odometer_m = 60.0 + (60.0 - odometry.x_m);  // the route's point is odometry's
+  const std::vector<Event> events = homing.Update(front, rear, odometry, odometer_m);
+  CHECK(HasEvent(events, "homing"));  // accepted
+  CHECK(homing.Correct(odometry).x_m > 3.0);
 }
 
 TEST_CASE("homing: in a featureless stretch the match is refused and the pose stays") {
