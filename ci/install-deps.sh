@@ -12,6 +12,7 @@ packages=(
   zlib1g-dev libbz2-dev libpng-dev                  # .log.gz, bag chunks, PNG
   librosbag-storage-dev libsensor-msgs-dev libnav-msgs-dev  # ROS 1 bags
   libosmesa6-dev                                    # off-screen 3-D pictures
+  libssl-dev                                        # SHA-256 of the report's products
 )
 
 missing=()

@@ -19,11 +19,12 @@ add_library(adit_render STATIC
   view_render.cc
 )
 find_package(PNG REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)  # sha256.cc only
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 target_link_libraries(adit_render
   PUBLIC adit_io adit_terrain adit_plan Eigen3::Eigen
-  PRIVATE PNG::PNG PkgConfig::OSMESA)
+  PRIVATE PNG::PNG PkgConfig::OSMESA OpenSSL::Crypto)
 
 # Fuzz targets of the readers here (docs/fuzzing.md; fuzz/CMakeLists.txt has no render
 # hook, so they are declared next to the library they fuzz).

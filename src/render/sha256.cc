@@ -1,94 +1,34 @@
 #include "render/sha256.h"
 
-#include <array>
-#include <cstdint>
+#include <openssl/evp.h>
+
+#include "base/check.h"
 
 namespace adit::render {
-namespace {
 
-// FIPS 180-4 sec. 4.2.2: the first 32 bits of the fractional parts of the cube roots of the
-// first 64 primes.
-constexpr std::array<std::uint32_t, 64> kRound = {
-    0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4, 0xab1c5ed5,
-    0xd807aa98, 0x12835b01, 0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe, 0x9bdc06a7, 0xc19bf174,
-    0xe49b69c1, 0xefbe4786, 0x0fc19dc6, 0x240ca1cc, 0x2de92c6f, 0x4a7484aa, 0x5cb0a9dc, 0x76f988da,
-    0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7, 0xc6e00bf3, 0xd5a79147, 0x06ca6351, 0x14292967,
-    0x27b70a85, 0x2e1b2138, 0x4d2c6dfc, 0x53380d13, 0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85,
-    0xa2bfe8a1, 0xa81a664b, 0xc24b8b70, 0xc76c51a3, 0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070,
-    0x19a4c116, 0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3,
-    0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7, 0xc67178f2};
-
-std::uint32_t Rotr(std::uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
-
-// Sec. 6.2.2: one 64-byte block into the state.
-void Compress(const unsigned char* block, std::array<std::uint32_t, 8>* state) {
-  std::uint32_t w[64];
-  for (int t = 0; t < 16; ++t) {
-    w[t] = (std::uint32_t{block[4 * t]} << 24) | (std::uint32_t{block[4 * t + 1]} << 16) |
-           (std::uint32_t{block[4 * t + 2]} << 8) | std::uint32_t{block[4 * t + 3]};
-  }
-  for (int t = 16; t < 64; ++t) {
-    const std::uint32_t s0 = Rotr(w[t - 15], 7) ^ Rotr(w[t - 15], 18) ^ (w[t - 15] >> 3);
-    const std::uint32_t s1 = Rotr(w[t - 2], 17) ^ Rotr(w[t - 2], 19) ^ (w[t - 2] >> 10);
-    w[t] = w[t - 16] + s0 + w[t - 7] + s1;
-  }
-  std::uint32_t a = (*state)[0], b = (*state)[1], c = (*state)[2], d = (*state)[3];
-  std::uint32_t e = (*state)[4], f = (*state)[5], g = (*state)[6], h = (*state)[7];
-  for (int t = 0; t < 64; ++t) {
-    const std::uint32_t t1 = h + (Rotr(e, 6) ^ Rotr(e, 11) ^ Rotr(e, 25)) + ((e & f) ^ (~e & g)) + kRound[t] + w[t];
-    const std::uint32_t t2 = (Rotr(a, 2) ^ Rotr(a, 13) ^ Rotr(a, 22)) + ((a & b) ^ (a & c) ^ (b & c));
-    h = g;
-    g = f;
-    f = e;
-    e = d + t1;
-    d = c;
-    c = b;
-    b = a;
-    a = t1 + t2;
-  }
-  (*state)[0] += a;
-  (*state)[1] += b;
-  (*state)[2] += c;
-  (*state)[3] += d;
-  (*state)[4] += e;
-  (*state)[5] += f;
-  (*state)[6] += g;
-  (*state)[7] += h;
+// libcrypto fails these only without memory or with a broken build: invariants, not input.
+Sha256::Sha256() : context_(EVP_MD_CTX_new()) {
+  ADIT_CHECK(context_ != nullptr);
+  ADIT_CHECK(EVP_DigestInit_ex(context_, EVP_sha256(), nullptr) == 1);
 }
 
-}  // namespace
+Sha256::~Sha256() { EVP_MD_CTX_free(context_); }
 
 void Sha256::Update(std::string_view bytes) {
-  const auto* data = reinterpret_cast<const unsigned char*>(bytes.data());
-  std::size_t n = bytes.size();
-  total_bytes_ += n;
-  if (block_size_ > 0) {  // complete the unfinished block first
-    while (n > 0 && block_size_ < 64) {
-      block_[block_size_++] = *data++;
-      --n;
-    }
-    if (block_size_ < 64) return;
-    Compress(block_, &state_);
-    block_size_ = 0;
-  }
-  for (; n >= 64; data += 64, n -= 64) Compress(data, &state_);
-  for (std::size_t i = 0; i < n; ++i) block_[block_size_++] = data[i];
+  if (bytes.empty()) return;
+  ADIT_CHECK(EVP_DigestUpdate(context_, bytes.data(), bytes.size()) == 1);
 }
 
 std::string Sha256::HexDigest() {
-  // Sec. 5.1.1 padding: 0x80, zeros, then the length in bits as a big-endian 64-bit number.
-  unsigned char tail[128] = {};
-  for (std::size_t i = 0; i < block_size_; ++i) tail[i] = block_[i];
-  tail[block_size_] = 0x80;
-  const std::size_t tail_size = block_size_ + 1 + 8 <= 64 ? 64 : 128;
-  const std::uint64_t bits = total_bytes_ * 8;
-  for (int i = 0; i < 8; ++i) tail[tail_size - 1 - i] = static_cast<unsigned char>(bits >> (8 * i));
-  for (std::size_t i = 0; i < tail_size; i += 64) Compress(tail + i, &state_);
-  static const char kHex[] = "0123456789abcdef";
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int size = 0;
+  ADIT_CHECK(EVP_DigestFinal_ex(context_, digest, &size) == 1);
+  static constexpr char kHex[] = "0123456789abcdef";
   std::string hex;
-  hex.reserve(64);
-  for (std::uint32_t word : state_) {
-    for (int shift = 28; shift >= 0; shift -= 4) hex.push_back(kHex[(word >> shift) & 0xf]);
+  hex.reserve(2 * size);
+  for (unsigned int i = 0; i < size; ++i) {
+    hex.push_back(kHex[digest[i] >> 4]);
+    hex.push_back(kHex[digest[i] & 0xf]);
   }
   return hex;
 }
