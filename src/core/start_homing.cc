@@ -62,6 +62,13 @@ void StartHoming::ObserveStart(const PointCloud2& scan_base, bool rear, const Po
 
 void StartHoming::BeginRetract(const Route& route, const Pose2& T_odom_base, double odometer_m) {
   route_ = route.breadcrumbs;
+  // Breadcrumbs ahead of the vehicle are where it has been and backed away from (a back-up
+  // before a narrow mouth): the route back starts behind them.
+  const double c = std::cos(T_odom_base.yaw_rad), s = std::sin(T_odom_base.yaw_rad);
+  while (route_.size() > 1 &&
+         c * (route_.back().x_m - T_odom_base.x_m) + s * (route_.back().y_m - T_odom_base.y_m) > 0.0) {
+    route_.pop_back();
+  }
   const Point2 here{T_odom_base.x_m, T_odom_base.y_m};
   if (route_.empty() || std::hypot(here.x_m - route_.back().x_m, here.y_m - route_.back().y_m) > 1e-6) {
     route_.push_back(here);
@@ -83,19 +90,33 @@ double StartHoming::FromStartM(const Pose2& T_odom_base, double odometer_m) cons
   return std::max(0.0, route_along_m_.back() - (odometer_m - retract_odometer_m_));
 }
 
-Pose2 StartHoming::RoutePose(const Pose2& T_odom_base, double odometer_m) const {
-  if (route_.size() < 2) return Correct(T_odom_base);
-  const double along_m = std::max(0.0, route_along_m_.back() - (odometer_m - retract_odometer_m_));
-  // The segment holding along_m; breadcrumbs are spacing_m apart, so only the appended last
-  // segment can be very short -- and a zero-length one is skipped for its predecessor.
+Point2 StartHoming::RoutePoint(double along_m) const {
+  along_m = std::clamp(along_m, 0.0, route_along_m_.back());
+  // The segment holding along_m; a zero-length one (only the appended last can be) is
+  // skipped for its predecessor.
   std::size_t i = 0;
   while (i + 2 < route_.size() && route_along_m_[i + 1] < along_m) ++i;
-  while (i > 0 && route_along_m_[i + 1] - route_along_m_[i] <= 1e-9) --i;
   const double length_m = route_along_m_[i + 1] - route_along_m_[i];
   const double f = length_m > 0.0 ? std::clamp((along_m - route_along_m_[i]) / length_m, 0.0, 1.0) : 0.0;
   const Point2& a = route_[i];
   const Point2& b = route_[i + 1];
-  return Pose2{a.x_m + f * (b.x_m - a.x_m), a.y_m + f * (b.y_m - a.y_m), std::atan2(b.y_m - a.y_m, b.x_m - a.x_m)};
+  return Point2{a.x_m + f * (b.x_m - a.x_m), a.y_m + f * (b.y_m - a.y_m)};
+}
+
+Pose2 StartHoming::RoutePose(const Pose2& T_odom_base, double odometer_m) const {
+  if (route_.size() < 2 || !(route_along_m_.back() > 0.0)) return Correct(T_odom_base);
+  const double along_m = std::max(0.0, route_along_m_.back() - (odometer_m - retract_odometer_m_));
+  const Point2 at = RoutePoint(along_m);
+  // The route's direction over kDirectionM either side: one 0.5 m segment turns with every
+  // centimetre the breadcrumbs wander. The vehicle lies along it, facing either way (it may
+  // have driven a stretch backwards): the way nearer odometry's heading, which drifts by
+  // tenths of a radian, not by half a turn.
+  constexpr double kDirectionM = 1.0;
+  const Point2 from = RoutePoint(along_m - kDirectionM);
+  const Point2 to = RoutePoint(along_m + kDirectionM);
+  double yaw_rad = std::atan2(to.y_m - from.y_m, to.x_m - from.x_m);
+  if (std::abs(WrapAngle(yaw_rad - T_odom_base.yaw_rad)) > 0.5 * M_PI) yaw_rad = WrapAngle(yaw_rad + M_PI);
+  return Pose2{at.x_m, at.y_m, yaw_rad};
 }
 
 bool StartHoming::Due(const Pose2& T_odom_base, double odometer_m) const {

@@ -17,6 +17,8 @@
 //      (odometry's distance noise is ~0.5 m over 600 m). The breadcrumbs near the start were
 //      laid before odometry had drifted, so the route's point at that distance, heading
 //      along the route (the vehicle reverses without turning), is a pose in the start's frame.
+//      Breadcrumbs ahead of the vehicle when the retract starts (it backed away from them)
+//      are left out.
 //   3. Hand-over: once that distance is below radius_m, if the pose is more than
 //      handover_m or handover_yaw_rad from the route's point, the route's point replaces
 //      it: the correction T_start_odom = T_route * T_odom_base^-1 holds from then on, and
@@ -105,6 +107,7 @@ class StartHoming {
   bool corrected() const { return corrected_; }
 
  private:
+  Point2 RoutePoint(double along_m) const;  // arc length from breadcrumbs[0], clamped
   std::optional<Event> Match(const PointCloud2& front_base, const PointCloud2& rear_base, const Pose2& T_odom_base);
   bool Exceeds(const Pose2& delta) const;
 

@@ -92,6 +92,30 @@ TEST_CASE("homing: the route's point at the odometer's distance back from the re
   CHECK(homing.FromStartM(odometry, 100.0) == 0.0);
 }
 
+TEST_CASE("homing: breadcrumbs the vehicle backed away from are not the route back") {
+  // It laid breadcrumbs to x = 20, then backed up to 18.5 (a back-up before a narrow mouth):
+  // the route back starts at 18.5, heading along +x -- not back towards the crumbs at 20
+  // (a route ending 18.5 <- 20 turned the route's heading by pi, and the retract ended at once).
+  StartHoming homing{HomingParams{}};
+  const Pose2 pose{18.5, 0.0, 0.02};
+  homing.BeginRetract(StraightRoute(20.0), pose, 21.5);
+  CHECK(homing.FromStartM(pose, 21.5) == Approx(18.5).margin(1e-9));
+  const Pose2 on_route = homing.RoutePose(pose, 21.5);
+  CHECK(on_route.x_m == Approx(18.5).margin(1e-9));
+  CHECK(on_route.yaw_rad == Approx(0.0).margin(1e-9));
+}
+
+TEST_CASE("homing: the route's heading is the vehicle's way along it, forwards or backwards") {
+  StartHoming homing{HomingParams{}};
+  homing.BeginRetract(StraightRoute(20.0), Pose2{20.0, 0.0, 0.0}, 20.0);
+  // Odometry says the vehicle faces -x (it drove this stretch backwards): the route's point
+  // faces -x too, not +x.
+  const Pose2 turned = homing.RoutePose(Pose2{10.0, 0.0, 3.0}, 30.0);
+  CHECK(std::abs(WrapAngle(turned.yaw_rad - M_PI)) < 1e-9);
+  const Pose2 straight = homing.RoutePose(Pose2{10.0, 0.0, 0.3}, 30.0);
+  CHECK(straight.yaw_rad == Approx(0.0).margin(1e-9));
+}
+
 TEST_CASE("homing: due within radius_m of the start along the route, then once per every_m") {
   StartHoming homing{HomingParams{}};
   const Pose2 pose{40.0, 0.0, 0.0};
