@@ -84,7 +84,7 @@ StepOutput Core::Step(const Frame& frame) {
   obs.pose = CurrentPose();
   obs.route_start_reached = route_start_reached_;
   obs.retract_blocked = RetractBlocked();
-  if (nav_available_ && obs.pose && supervisor_.state == MissionState::kExplore && !path_active_) {
+  if (nav_available_ && obs.pose && supervisor_.state == MissionState::kExplore && !path_active_ && !backing_up_) {
     obs.path_wanted = path_wanted_;
   }
 
@@ -188,6 +188,7 @@ void Core::AfterDecision(const Observation& obs, SupervisorOutput* decision, Ste
     if (change.to == MissionState::kRetract) {
       if (const std::optional<Pose2> raw = RawPose()) homing_.BeginRetract(route_.route(), *raw, odometry_.odometer_m());
     }
+    if (change.to != MissionState::kExplore) backing_up_ = false;
     if (change.to != MissionState::kExplore && path_active_) {
       path_active_ = false;
       path_wanted_ = std::string("left explore for ") + MissionStateName(change.to);
@@ -331,8 +332,65 @@ std::optional<WallCentring> Core::NarrowPassageBehind() const {
   return behind;
 }
 
+// The back-up before a narrow mouth (MaybeStartBackUp): this far, at this speed.
+constexpr double kBackUpM = 1.5;
+constexpr double kBackUpSpeedMps = 0.2;
+constexpr int kBackUpStops = 2;  // on the second reflex stop at one place
+constexpr int kBackUpsMax = 2;   // back-ups from one place; then the reflex-stop count decides
+
+constexpr double kPassageMemoryM = 10.0;  // a passage seen within this much travel counts
+
+// A plan that arrives at a narrow passage's mouth off its axis, turned into a wall, cannot be
+// followed, and from where the vehicle stands no forward arc lines it up: each sweep gives
+// the same plan, the reflex stops it, and after kReflexStopsMax stops explore blocks
+// (narrow_passage seed 38: 0.2 rad into the right wall with the front 0.6 m from the mouth;
+// 1 of 100 seeds). There the walls are out of the laser's view (turned, too close), but they
+// were measured on the approach. So on the kBackUpStops-th stop at one place, with a narrow
+// passage (1.2-1.8 m, wall_centring step 6) measured within the last kPassageMemoryM of
+// travel, the vehicle reverses kBackUpM, steering onto that passage's axis as the retract does
+// onto a drift's (ReverseCentringCurvature: it is a line either way), then sweeps and plans
+// again with room to line up. Without such a passage no back-up starts.
+void Core::MaybeStartBackUp() {
+  if (!nav_available_ || reflex_stops_here_ < kBackUpStops || backups_here_ >= kBackUpsMax || !passage_line_) return;
+  if (odometry_.odometer_m() - passage_line_->seen_odometer_m > kPassageMemoryM) return;
+  backing_up_ = true;
+  backup_from_odometer_m_ = odometry_.odometer_m();
+  ++backups_here_;
+}
+
+Command Core::BackUp() {
+  const double backed_m = odometry_.odometer_m() - backup_from_odometer_m_;
+  if (backed_m >= kBackUpM) {
+    // Drive the same plan again from its start: the plan went through the passage (the
+    // planner checked floor and roof there); the vehicle had strayed from it. Now on the axis,
+    // with the walls ahead in view, step 6 of wall centring steers it in. (Planning anew from
+    // here found no goal: the two sweeps leave the passage's floor too patchy for the
+    // footprint, squeezed or not.)
+    backing_up_ = false;
+    path_.segment = 0;
+    path_active_ = path_.points.size() >= 2;
+    path_wanted_ = path_active_ ? std::string() : "backed up " + Fixed2(backed_m) + " m from the narrow passage's mouth";
+    return Command{};
+  }
+  Command command;
+  command.stop = false;
+  command.speed_mps = -kBackUpSpeedMps;
+  const std::optional<Pose2> pose = CurrentPose();
+  if (!pose) return command;
+  // The remembered centre line in the base frame: the vehicle offset_m left of it, the line's
+  // direction corridor_yaw_rad.
+  const PassageLine& line = *passage_line_;
+  WallCentring axis;
+  axis.offset_m = -std::sin(line.yaw_odom_rad) * (pose->x_m - line.point_odom.x_m) +
+                  std::cos(line.yaw_odom_rad) * (pose->y_m - line.point_odom.y_m);
+  axis.corridor_yaw_rad = WrapAngle(line.yaw_odom_rad - pose->yaw_rad);
+  command.curvature_inv_m = ReverseCentringCurvature(axis, params_.wall_centring);
+  return command;
+}
+
 Command Core::Explore() {
   const std::optional<Pose2> pose = CurrentPose();
+  if (backing_up_) return BackUp();  // (no breadcrumbs: the way back is the way in)
   if (pose) route_.Observe(*pose, params_.route, WallOffsetForBreadcrumb(*pose));
   if (nav_available_ && pose) {
     if (!path_active_) return Command{};  // stand still: the supervisor asks for a sweep (T12)
@@ -427,6 +485,7 @@ void Core::CountReflexStop() {
   } else {
     reflex_anchor_ = here;
     reflex_stops_here_ = 1;
+    backups_here_ = 0;
   }
 }
 
@@ -437,6 +496,12 @@ void Core::RefreshFrontWalls() {
   front_walls_ = MeasureWallCentring(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring);
   front_passage_ =
       MeasureNarrowPassage(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring, params_.vehicle.width_m);
+  const std::optional<Pose2> pose = CurrentPose();
+  if (!front_passage_ || !pose) return;
+  // The centre line's point nearest the base origin: the origin is offset_m left of it.
+  const double yaw_rad = front_passage_->corridor_yaw_rad;
+  const Point2 on_line_base{front_passage_->offset_m * std::sin(yaw_rad), -front_passage_->offset_m * std::cos(yaw_rad)};
+  passage_line_ = PassageLine{*pose * on_line_base, WrapAngle(pose->yaw_rad + yaw_rad), odometry_.odometer_m()};
 }
 
 void Core::RefreshRearWalls() {
@@ -471,6 +536,15 @@ Command Core::Limit(const Command& desired, StepOutput* out) {
       path_active_ = false;
       path_wanted_ = "reflex stop on the path: " + reflex.reason;
       CountReflexStop();
+      MaybeStartBackUp();
+      if (backing_up_) {
+        out->events.push_back(Event{"back_up", "reflex stop " + std::to_string(reflex_stops_here_) +
+                                                   " here, a narrow passage ahead: reversing " + Fixed2(kBackUpM) +
+                                                   " m onto its axis to line up"});
+      }
+    } else if (reflex.fired && backing_up_) {
+      backing_up_ = false;  // something behind: sweep and plan from here
+      path_wanted_ = "reflex stop backing up from a narrow mouth: " + reflex.reason;
     }
     reflex_active_ = reflex.fired;
     command = reflex.command;

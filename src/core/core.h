@@ -74,6 +74,8 @@ class Core {
   void PlanAfterSweep(const Observation& obs, SupervisorOutput* decision, StepOutput* out);
   Command Behave(MissionState state);
   Command Explore();
+  Command BackUp();
+  void MaybeStartBackUp();
   double WallOffsetForBreadcrumb(const Pose2& pose) const;
   void SteerByNarrowWalls(const Pose2& T_odom_base, Command* command) const;
   std::optional<WallCentring> RetractWallCentring() const;
@@ -109,6 +111,17 @@ class Core {
   Pose2 previous_sweep_pose_;                    // where it was taken
   std::optional<Point2> reflex_anchor_;          // where the latest run of reflex stops began
   int reflex_stops_here_ = 0;                    // reflex stops on a path within kReflexRadiusM of it
+  int backups_here_ = 0;                         // back-ups from that place (MaybeStartBackUp)
+  bool backing_up_ = false;                      // explore: reversing from a narrow mouth
+  double backup_from_odometer_m_ = 0.0;          // the odometer when it began
+  // The latest narrow passage measured ahead (front_passage_), its centre line in the pose
+  // frame: the back-up steers onto it after the walls have gone out of view.
+  struct PassageLine {
+    Point2 point_odom;
+    double yaw_odom_rad = 0.0;
+    double seen_odometer_m = 0.0;
+  };
+  std::optional<PassageLine> passage_line_;
   std::vector<terrain::Point3> older_sweep_;     // the one before, taken elsewhere
   bool have_older_sweep_ = false;
   nav::FollowedPath path_;

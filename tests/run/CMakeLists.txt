@@ -15,6 +15,11 @@ if(TARGET adit)
   add_test(NAME certify_jobs_cli
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/certify_jobs.sh $<TARGET_FILE:adit> fixtures/run/tiny.yaml
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # The back-up before a narrow mouth, in the loop: narrow_passage seed 38 goes through.
+  add_test(NAME back_up_seed38_cli
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/back_up_seed38.sh $<TARGET_FILE:adit>
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(back_up_seed38_cli PROPERTIES TIMEOUT 600)
 endif()
 
 # The scenario goldens (ci/golden.sh's scenario loop): every fixtures/scenarios/*.yaml at
