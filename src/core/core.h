@@ -9,8 +9,10 @@
 //      horizontal laser -> latest scan;
 //      tilt laser, gas, operator -> the supervisor's observation;
 //   3. the mission supervisor decides the state (mission/supervisor.h);
-//   4. the state's behaviour proposes a command: explore -> the planned path (PD follower)
-//      or, without the planner, the widest gap (the route is recorded either way);
+//   4. the state's behaviour proposes a command: explore -> the planned path (PD follower),
+//      a back-up onto a narrow passage's axis after reflex stops at its mouth
+//      (docs/navigation.md item 20), or, without the planner, the widest gap (the route is
+//      recorded either way, but not while backing up);
 //      retract -> reverse along the route; anything else -> stop;
 //   5. command limits: clamp to the vehicle, then the safety reflex, then the speed ramp;
 //   6. heartbeat telemetry when due.
