@@ -6,7 +6,10 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <string>
+#include <string_view>
 
+#include "render/sha256.h"
 #include "render/view_render.h"
 
 namespace adit::render {
@@ -97,5 +100,19 @@ BENCHMARK(BM_ContextCreate)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 }  // namespace adit::render
+
+// The report's product hash (render/sha256.h): 64 MiB in 1 MiB pieces, as it reads a frame
+// log; bytes/s is the figure (the mathies frame log is 292 MB).
+void BM_Sha256(benchmark::State& state) {
+  std::string data(64u << 20, '\0');
+  for (std::size_t i = 0; i < data.size(); ++i) data[i] = static_cast<char>((i * 2654435761u) >> 13);
+  for (auto _ : state) {
+    adit::render::Sha256 sha;
+    for (std::size_t i = 0; i < data.size(); i += 1u << 20) sha.Update(std::string_view(data).substr(i, 1u << 20));
+    benchmark::DoNotOptimize(sha.HexDigest());
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(data.size()));
+}
+BENCHMARK(BM_Sha256)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();
