@@ -6,6 +6,8 @@ include(Catch)
 add_library(adit_catch_main STATIC catch_main.cc)
 target_link_libraries(adit_catch_main PUBLIC Catch2::Catch2)
 target_compile_definitions(adit_catch_main PUBLIC ADIT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# tests/support/: helpers shared by tests and benchmarks ("support/segment_scan.h").
+target_include_directories(adit_catch_main PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 # adit_add_test(NAME sources... LIBS libs...)
 function(adit_add_test name)

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/start_homing.h"
+#include "support/segment_scan.h"
 
 namespace {
 
@@ -19,33 +20,13 @@ using adit::PointCloud2;
 using adit::Pose2;
 
 constexpr double kPi = 3.14159265358979323846;
-struct Segment {
-  double x0, y0, x1, y1;
-};
+using adit::testing::Segment;
 const std::vector<Segment> kDrift = {{-5, 2.25, 400, 2.25}, {-5, -2.25, 400, -2.25}, {-5, -2.25, -5, 2.25}};
 const MountPose kFront{1.0, 0.0, 0.5, 0.0, 0.0, 0.0};
 const MountPose kRear{-1.0, 0.0, 0.5, 0.0, 0.0, kPi};
 
 PointCloud2 ScanOf(const Pose2& T_world_base, const MountPose& mount) {
-  const Pose2 T_world_laser = T_world_base * Pose2{mount.x_m, mount.y_m, mount.yaw_rad};
-  adit::LaserScan scan;
-  scan.angle_min_rad = -kPi / 2;
-  scan.angle_increment_rad = kPi / 180;
-  scan.range_max_m = 80.0f;
-  for (int i = 0; i <= 180; ++i) {
-    const double a = T_world_laser.yaw_rad + scan.angle_min_rad + i * scan.angle_increment_rad;
-    const double dx = std::cos(a), dy = std::sin(a);
-    double best = 80.0;
-    for (const Segment& w : kDrift) {
-      const double ex = w.x1 - w.x0, ey = w.y1 - w.y0, den = dx * ey - dy * ex;
-      if (std::abs(den) < 1e-12) continue;
-      const double qx = w.x0 - T_world_laser.x_m, qy = w.y0 - T_world_laser.y_m;
-      const double t = (qx * ey - qy * ex) / den, u = (qx * dy - qy * dx) / den;
-      if (t > 0.0 && u >= 0.0 && u <= 1.0) best = std::min(best, t);
-    }
-    scan.ranges_m.push_back(static_cast<float>(best));
-  }
-  return adit::ScanToPointCloud(scan, mount);
+  return adit::ScanToPointCloud(adit::testing::ScanOfSegments(kDrift, T_world_base, mount), mount);
 }
 
 void BM_HomingMatch(benchmark::State& state) {

@@ -5,3 +5,4 @@ target_link_libraries(plan_bench PRIVATE adit_plan benchmark::benchmark)
 # Homing's match near the start (issue 5): core/start_homing.h.
 add_executable(homing_bench ${CMAKE_CURRENT_LIST_DIR}/homing_bench.cc)
 target_link_libraries(homing_bench PRIVATE adit_core benchmark::benchmark)
+target_include_directories(homing_bench PRIVATE ${CMAKE_CURRENT_LIST_DIR}/..)

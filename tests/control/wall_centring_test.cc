@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "control/wall_centring.h"
+#include "support/segment_scan.h"
 
 using namespace adit;
 
@@ -127,9 +128,7 @@ TEST_CASE("Reversing onto a line beside the centre: the offset recorded on the w
 // wide drift before its mouth.
 namespace {
 
-struct Segment {
-  double x0, y0, x1, y1;
-};
+using testing::Segment;
 
 // The mouth of narrow_passage: a 4 m drift (walls y = +-2) up to x = 21, the faces at x = 21
 // out to the drift's walls, and a passage `width_m` wide centred on y = 0 beyond it.
@@ -143,27 +142,7 @@ const MountPose kFront{1.0, 0.0, 0.5, 0.0, 0.0, 0.0};
 
 // A scan of `world` by kFront, the vehicle at T_world_base.
 LaserScan ScanOf(const std::vector<Segment>& world, const Pose2& T_world_base) {
-  const Pose2 T_world_laser = T_world_base * Pose2{kFront.x_m, kFront.y_m, kFront.yaw_rad};
-  LaserScan scan;
-  scan.angle_min_rad = -M_PI / 2;
-  scan.angle_increment_rad = M_PI / 180;
-  scan.range_max_m = 30.0f;
-  for (int i = 0; i <= 180; ++i) {
-    const double a = T_world_laser.yaw_rad + scan.angle_min_rad + i * scan.angle_increment_rad;
-    const double dx = std::cos(a), dy = std::sin(a);
-    double best = 30.0;
-    for (const Segment& w : world) {
-      // Solve base + t d = w0 + u (w1 - w0).
-      const double ex = w.x1 - w.x0, ey = w.y1 - w.y0;
-      const double den = dx * ey - dy * ex;
-      if (std::abs(den) < 1e-12) continue;
-      const double qx = w.x0 - T_world_laser.x_m, qy = w.y0 - T_world_laser.y_m;
-      const double t = (qx * ey - qy * ex) / den, u = (qx * dy - qy * dx) / den;
-      if (t > 0.0 && u >= 0.0 && u <= 1.0) best = std::min(best, t);
-    }
-    scan.ranges_m.push_back(static_cast<float>(best));
-  }
-  return scan;
+  return testing::ScanOfSegments(world, T_world_base, kFront, 30.0f);
 }
 
 }  // namespace

@@ -11,15 +11,14 @@
 #include <vector>
 
 #include "core/start_homing.h"
+#include "support/segment_scan.h"
 
 namespace adit {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-struct Segment {
-  double x0, y0, x1, y1;
-};
+using testing::Segment;
 
 // A drift 4.5 m wide along +x, with its end face at x = face_x_m (mathies: the portal's face
 // 5 m behind the start), and a cross-cut opening northwards at x = 100.
@@ -35,26 +34,7 @@ const MountPose kRear{-1.0, 0.0, 0.5, 0.0, 0.0, kPi};
 
 // The laser's returns in the base frame, the vehicle at T_world_base.
 PointCloud2 ScanOf(const std::vector<Segment>& world, const Pose2& T_world_base, const MountPose& mount) {
-  const Pose2 T_world_laser = T_world_base * Pose2{mount.x_m, mount.y_m, mount.yaw_rad};
-  LaserScan scan;
-  scan.angle_min_rad = -kPi / 2;
-  scan.angle_increment_rad = kPi / 180;
-  scan.range_max_m = 80.0f;
-  for (int i = 0; i <= 180; ++i) {
-    const double a = T_world_laser.yaw_rad + scan.angle_min_rad + i * scan.angle_increment_rad;
-    const double dx = std::cos(a), dy = std::sin(a);
-    double best = 80.0;
-    for (const Segment& w : world) {
-      const double ex = w.x1 - w.x0, ey = w.y1 - w.y0;
-      const double den = dx * ey - dy * ex;
-      if (std::abs(den) < 1e-12) continue;
-      const double qx = w.x0 - T_world_laser.x_m, qy = w.y0 - T_world_laser.y_m;
-      const double t = (qx * ey - qy * ex) / den, u = (qx * dy - qy * dx) / den;
-      if (t > 0.0 && u >= 0.0 && u <= 1.0) best = std::min(best, t);
-    }
-    scan.ranges_m.push_back(static_cast<float>(best));
-  }
-  return ScanToPointCloud(scan, mount);
+  return ScanToPointCloud(testing::ScanOfSegments(world, T_world_base, mount), mount);
 }
 
 // Breadcrumbs every 0.5 m from the origin along +x to x_end_m.
