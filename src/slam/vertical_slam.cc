@@ -39,6 +39,7 @@ bool VerticalSlamParams::IsValid(std::string* why) const {
   if (!(key_yaw_rad > 0.0 && key_yaw_rad <= 3.2)) return fail("key_yaw_rad must be in (0, 3.2]");
   if (key_references < 1 || key_references > 16) return fail("key_references must be in [1, 16]");
   if (!(reference_distance_m_max > 0.0)) return fail("reference_distance_m_max must be > 0");
+  if (key_scans < 1 || key_scans > 64) return fail("key_scans must be in [1, 64]");
   if (!matcher.IsValid(why)) return false;
   return filters.IsValid(why);
 }
@@ -60,12 +61,14 @@ void VerticalSlam::AddHorizontal(TimeUs time_us, const Pose2& T_map_base, const 
   horizontal_base_ = horizontal_base;
 }
 
-void VerticalSlam::MakeKey(const PlaneScan& scan) {
+// key_set: the key scan first, then the scans just before it in its frame (RecentInScanFrame).
+void VerticalSlam::MakeKey(std::vector<PlaneScan> key_set) {
   if (has_key_ && params_.key_references > 1) {
-    past_keys_.push_back(PastKey{key_, T_world_key_});
+    past_keys_.push_back(PastKey{std::move(key_), T_world_key_});
     if (static_cast<std::int64_t>(past_keys_.size()) > params_.key_references - 1) past_keys_.erase(past_keys_.begin());
   }
-  key_ = scan;
+  key_ = std::move(key_set);
+  recent_.clear();  // they are in the key now; the next key takes the scans just before it
   has_key_ = true;
   // The key keeps the full rotation, roll included: a vehicle turning on a grade rolls (yawed
   // by psi on a grade g it rolls by g sin psi), and composing the next turn about the rolled
@@ -80,33 +83,55 @@ void VerticalSlam::MakeKey(const PlaneScan& scan) {
   ++stats_.keys;
 }
 
-// An earlier key's plane points in the newest key's plane: through the 3-D poses, the
-// lateral offset dropped (floor and roof are level across the drift; walls were filtered).
-PlaneScan VerticalSlam::InKeyFrame(const PlaneScan& scan, const Eigen::Isometry3d& T_world_scan) const {
-  const Eigen::Isometry3d T_key_scan = T_world_key_.inverse() * T_world_scan;
+namespace {
+
+// A plane scan taken at pose `from`, in the plane of pose `to`: through
+// the 3-D poses, the lateral offset dropped (floor and roof are level across the drift; walls
+// were filtered).
+PlaneScan Transformed(const PlaneScan& scan, const Eigen::Isometry3d& T_to_from) {
   PlaneScan out;
   out.points.points_m.reserve(scan.points.points_m.size());
   for (const Eigen::Vector2d& p : scan.points.points_m) {
-    const Eigen::Vector3d q = T_key_scan * Eigen::Vector3d(p.x(), 0.0, p.y());
+    const Eigen::Vector3d q = T_to_from * Eigen::Vector3d(p.x(), 0.0, p.y());
     out.points.points_m.emplace_back(q.x(), q.z());
   }
-  const Eigen::Vector3d o = T_key_scan * Eigen::Vector3d(scan.origin_m.x(), 0.0, scan.origin_m.y());
+  const Eigen::Vector3d o = T_to_from * Eigen::Vector3d(scan.origin_m.x(), 0.0, scan.origin_m.y());
   out.origin_m = Eigen::Vector2d(o.x(), o.z());
+  return out;
+}
+
+}  // namespace
+
+// An earlier key's plane points in the newest key's plane.
+PlaneScan VerticalSlam::InKeyFrame(const PlaneScan& scan, const Eigen::Isometry3d& T_world_scan) const {
+  return Transformed(scan, T_world_key_.inverse() * T_world_scan);
+}
+
+// The recent matched scans in the frame of the scan just matched (T_world_base_), newest
+// first: their poses relative to it come from their own matches against the same key, so
+// the key's own error is common to all and drops out.
+std::vector<PlaneScan> VerticalSlam::RecentInScanFrame() const {
+  std::vector<PlaneScan> out;
+  const Eigen::Isometry3d T_base_world = T_world_base_.inverse();
+  for (auto it = recent_.rbegin(); it != recent_.rend(); ++it) out.push_back(Transformed(it->scan, T_base_world * it->T_world_base));
   return out;
 }
 
 // Why: a key placed by its match to the newest key alone inherits that match's pitch error,
 // and the errors add up key to key (a random walk in pitch, integrated into height). Matched
-// against several earlier keys at once, the new key's pitch is pulled towards their mean.
+// against all scans of the newest key (key_scans) and several earlier keys (key_references)
+// at once, the reference's range noise is averaged over them. The new key scan alone is
+// matched, not with the scans before it: its own noise enters twice with opposite signs (in
+// this match and as the next key's reference) and cancels; matching the scans before it too
+// gave a height bias (-11 mm a key with 32 scans, docs/notes-vertical-lean.md).
 void VerticalSlam::PlaceKey(const PlaneScan& plane) {
-  std::vector<PlaneScan> references{key_};
+  std::vector<PlaneScan> references = key_;
   for (auto it = past_keys_.rbegin(); it != past_keys_.rend(); ++it) {
-    const PlaneScan in_key = InKeyFrame(it->scan, it->T_world_key);
     const double behind_m = T_key_base_plane_.x_m - (T_world_key_.inverse() * it->T_world_key).translation().x();
     if (behind_m > params_.reference_distance_m_max) break;
-    references.push_back(in_key);
+    for (const PlaneScan& scan : it->scans) references.push_back(InKeyFrame(scan, it->T_world_key));
   }
-  if (references.size() < 2) return;
+  if (references.size() < 2) return;  // the match just made is this one
   const PlaneMatchResult joint = MatchPlaneScansJoint(references, plane, T_key_base_plane_, params_.matcher);
   if (!joint.ok()) return;  // the newest key's match stands
   T_key_base_plane_ = joint.T_ref_scan;
@@ -167,14 +192,16 @@ VerticalSlamUpdate VerticalSlam::AddVerticalScan(TimeUs time_us, const LaserScan
   if (update.ok() && !has_key_) {  // the first usable scan starts the chain where we are
     T_key_base_plane_ = guess;
     T_world_base_ = T_world_key_ * KeyToBase(guess);
-    MakeKey(plane);
+    MakeKey({plane});
     update.new_key = true;
     update.T_world_base = T_world_base();
     ++stats_.matched;
     return update;
   }
   if (update.ok()) {  // step 4
-    const PlaneMatchResult match = MatchPlaneScans(key_, plane, guess, params_.matcher);
+    // The key scan only, not the whole key: per scan the match's noise does not add up, and
+    // it keeps the cost of a scan at one match.
+    const PlaneMatchResult match = MatchPlaneScans(key_.front(), plane, guess, params_.matcher);
     if (match.ok()) {
       T_key_base_plane_ = match.T_ref_scan;
       update.matched = true;
@@ -197,14 +224,19 @@ VerticalSlamUpdate VerticalSlam::AddVerticalScan(TimeUs time_us, const LaserScan
                      std::abs(T_key_base_plane_.yaw_rad) >= params_.key_pitch_rad ||
                      std::abs(h.yaw_rad) >= params_.key_yaw_rad;
   if (update.matched && moved) {
+    std::vector<PlaneScan> key_set{plane};
+    for (PlaneScan& s : RecentInScanFrame()) key_set.push_back(std::move(s));  // before PlaceKey moves the pose
     PlaceKey(plane);
     update.T_world_base = T_world_base();
-    MakeKey(plane);
+    MakeKey(std::move(key_set));
     update.new_key = true;
+  } else if (update.matched && params_.key_scans > 1) {
+    recent_.push_back(RecentScan{plane, T_world_base_});
+    if (static_cast<std::int64_t>(recent_.size()) > params_.key_scans - 1) recent_.erase(recent_.begin());
   } else if (!update.matched && points.size() >= params_.matcher.points_min) {
-    past_keys_.clear();  // a new chain: the earlier keys are not tied to it
+    past_keys_.clear();  // a new chain: the earlier keys and scans are not tied to it
     has_key_ = false;
-    MakeKey(plane);  // a usable scan that does not match: restart the chain here
+    MakeKey({plane});  // a usable scan that does not match: restart the chain here
     update.new_key = true;
   }
   return update;

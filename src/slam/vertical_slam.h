@@ -76,6 +76,14 @@ struct VerticalSlamParams {
   // poses), each no farther back than reference_distance_m_max. 1: the newest key only.
   std::int64_t key_references = 1;
   double reference_distance_m_max = 14.0;
+  // A key is the key scan and up to key_scans - 1 matched scans just before it (brought into
+  // its frame by their own matches); a new key scan is placed by one joint match against all
+  // of the newest key's scans. Why: the key chain's pitch is a random walk of the range noise
+  // of the one scan each key is the reference for; averaged over key_scans scans it shrinks
+  // (level floor, 1 cm noise: RMS pitch error 122 -> 62 urad with 16; docs/notes-vertical-lean.md).
+  // The new key scan alone is matched: its own noise cancels (placed by it, then a reference).
+  // 1: the key scan alone.
+  std::int64_t key_scans = 16;
   PlaneMatchParams matcher;
   VerticalFilterParams filters;
 
@@ -87,6 +95,7 @@ struct VerticalSlamParams {
     v.Field("forward_is_plan", forward_is_plan, "", "the horizontal forward increment is a plan distance");
     v.Field("key_references", key_references, "", "keys a new key is matched against (newest included)");
     v.Field("reference_distance_m_max", reference_distance_m_max, "m", "an earlier key farther back is not matched");
+    v.Field("key_scans", key_scans, "", "scans a key is made of (the key scan and those just before it)");
     v.Group("matcher", matcher, "vertical-plane matcher (slam/vertical_plane_matcher.h)");
     v.Group("filters", filters, "wall-grazing and floor-hit filters (slam/vertical_slam_filters.h)");
   }
@@ -138,20 +147,26 @@ class VerticalSlam {
   const VerticalSlamParams& params() const { return params_; }
 
  private:
-  void MakeKey(const PlaneScan& scan);
+  void MakeKey(std::vector<PlaneScan> key_set);
   void PlaceKey(const PlaneScan& plane);
+  std::vector<PlaneScan> RecentInScanFrame() const;
   PlaneScan InKeyFrame(const PlaneScan& scan, const Eigen::Isometry3d& T_world_scan) const;
   Eigen::Isometry3d KeyToBase(const Pose2& T_key_base_plane) const;
 
   VerticalSlamParams params_;
   Eigen::Isometry3d T_world_base_;
   Eigen::Isometry3d T_world_key_;
-  PlaneScan key_;                   // the key scan's plane points, in its frame
+  std::vector<PlaneScan> key_;      // the key scan first, then the scans just before it, in its frame
   struct PastKey {
-    PlaneScan scan;
+    std::vector<PlaneScan> scans;
     Eigen::Isometry3d T_world_key;
   };
   std::vector<PastKey> past_keys_;  // earlier keys of this chain, oldest first (key_references - 1 at most)
+  struct RecentScan {
+    PlaneScan scan;
+    Eigen::Isometry3d T_world_base;
+  };
+  std::vector<RecentScan> recent_;  // matched scans since the key, oldest first (key_scans - 1 at most)
   bool has_key_ = false;
   bool has_horizontal_ = false;
   Pose2 T_key_base_plane_;          // last scan in the newest key's plane frame

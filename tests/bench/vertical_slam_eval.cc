@@ -15,6 +15,7 @@
 //                      [--sigma 0.01] (laser range noise, m) [--key-distance 0.5] (m)
 //                      [--key-yaw 0.05] (rad) [--odo-yaw-sigma 0.005] (rad/sqrt m)
 //                      [--odo-distance-sigma 0.02] (m/sqrt m): the wheel odometry's noise
+//                      [--key-scans 16]: scans a key is made of (VerticalSlamParams::key_scans)
 //                      [--key-references 3] [--reference-distance 14] (m): the earlier keys
 //                      a new key is matched against (VerticalSlamParams)
 //                      [--width 4] (m): drift width  [--wall-margin 0.3] (m): VerticalFilterParams
@@ -60,6 +61,7 @@ struct Options {
   double key_distance_m = VerticalSlamParams{}.key_distance_m;
   double key_yaw_rad = VerticalSlamParams{}.key_yaw_rad;
   std::int64_t key_references = VerticalSlamParams{}.key_references;
+  std::int64_t key_scans = VerticalSlamParams{}.key_scans;
   double reference_distance_m = VerticalSlamParams{}.reference_distance_m_max;
   sim::OdometryParams odometry;
 };
@@ -87,6 +89,8 @@ Options Parse(int argc, char** argv) {
       o.wall_filter = false;
     } else if (a == "--key-references") {
       o.key_references = std::atoll(next());
+    } else if (a == "--key-scans") {
+      o.key_scans = std::atoll(next());
     } else if (a == "--reference-distance") {
       o.reference_distance_m = std::atof(next());
     } else if (a == "--width") {
@@ -157,6 +161,7 @@ int main(int argc, char** argv) {
   params.key_distance_m = o.key_distance_m;
   params.key_yaw_rad = o.key_yaw_rad;
   params.key_references = o.key_references;
+  params.key_scans = o.key_scans;
   params.filters.wall_margin_m = o.wall_margin_m;
   params.reference_distance_m_max = o.reference_distance_m;
   std::string why;

@@ -34,13 +34,15 @@ PlaneScan ToPlane(const LaserScan& scan) {
 struct DriveResult {
   double z_error_end_m = 0.0;
   double pitch_error_max_rad = 0.0;  // once the vehicle is settled on the grade
+  double pitch_error_rms_rad = 0.0;  // over the same stretch
   double truth_rise_m = 0.0;
   VerticalSlamStats stats;
 };
 
 DriveResult DriveRamp(const sim::World& world, double x_from_m, double x_to_m, double step_m,
                       double settled_from_m, double settled_to_m, std::uint64_t seed, double weave_m = 0.0,
-                      bool wall_filter = true, double key_distance_m = VerticalSlamParams{}.key_distance_m) {
+                      bool wall_filter = true, double key_distance_m = VerticalSlamParams{}.key_distance_m,
+                      std::int64_t key_scans = VerticalSlamParams{}.key_scans) {
   sim::LaserParams laser;
   sim::Rng rng(seed);
   sim::OdometryModel odometry(sim::OdometryParams{}, 4);
@@ -55,8 +57,11 @@ DriveResult DriveRamp(const sim::World& world, double x_from_m, double x_to_m, d
   VerticalSlamParams params;
   params.filters.wall_filter = wall_filter;
   params.key_distance_m = key_distance_m;
+  params.key_scans = key_scans;
   VerticalSlam slam(params, start);
   DriveResult result;
+  double sum_sq_rad2 = 0.0;
+  std::int64_t settled = 0;
   Pose2 previous = plan;
   for (std::int64_t k = 0; plan.x_m <= x_to_m; ++k) {
     plan = plan_at(x_from_m + static_cast<double>(k) * step_m);
@@ -72,10 +77,13 @@ DriveResult DriveRamp(const sim::World& world, double x_from_m, double x_to_m, d
     result.z_error_end_m = (u.T_world_base.z_m - start.z_m) - (truth.z_m - start.z_m);
     result.truth_rise_m = truth.z_m - start.z_m;
     if (plan.x_m >= settled_from_m && plan.x_m <= settled_to_m) {
-      result.pitch_error_max_rad =
-          std::max(result.pitch_error_max_rad, std::abs(u.T_world_base.pitch_rad - truth.pitch_rad));
+      const double e_rad = u.T_world_base.pitch_rad - truth.pitch_rad;
+      result.pitch_error_max_rad = std::max(result.pitch_error_max_rad, std::abs(e_rad));
+      sum_sq_rad2 += e_rad * e_rad;
+      ++settled;
     }
   }
+  if (settled > 0) result.pitch_error_rms_rad = std::sqrt(sum_sq_rad2 / static_cast<double>(settled));
   result.stats = slam.stats();
   return result;
 }
@@ -104,8 +112,9 @@ TEST_CASE("The wall-grazing filter matters when the vehicle weaves up a grade") 
   const sim::World world = vs_testing::RampWorld(spec);
   // Driven from -5 m to 25 m of the 60 m grade (30 m, 2240 scans a run; it was -5 to 60 m, 65 m:
   // the CI's slowest test, 980 s in Debug). The far part of the grade stays in view.
-  const DriveResult with = DriveRamp(world, -5.0, 25.0, 0.0134, 3.0, 23.0, 7, 0.3, true, 0.5);
-  const DriveResult without = DriveRamp(world, -5.0, 25.0, 0.0134, 3.0, 23.0, 7, 0.3, false, 0.5);
+  // Also pinned to keys of one scan (key_scans 1): with 16, +0.015 m with and +0.026 m without.
+  const DriveResult with = DriveRamp(world, -5.0, 25.0, 0.0134, 3.0, 23.0, 7, 0.3, true, 0.5, 1);
+  const DriveResult without = DriveRamp(world, -5.0, 25.0, 0.0134, 3.0, 23.0, 7, 0.3, false, 0.5, 1);
   CHECK(with.stats.wall_filtered_scans > 1000);
   CHECK(without.stats.wall_filtered_scans == 0);
   // 1 m/s at 75 Hz, seed 7, to x = 25 m: +0.002 m with the filter (1378 scans filtered), +0.037 m
@@ -113,6 +122,30 @@ TEST_CASE("The wall-grazing filter matters when the vehicle weaves up a grade") 
   CHECK(std::abs(with.z_error_end_m) < 0.05);
   CHECK(std::abs(without.z_error_end_m) > 3.0 * std::abs(with.z_error_end_m));
   CHECK(std::abs(without.z_error_end_m) > 0.02);  // the filter's effect is not a rounding of two small numbers
+}
+
+// A key of several scans (VerticalSlamParams::key_scans): the key chain's pitch is a random
+// walk of the laser noise of the scan each key is the reference for; a key made of the key
+// scan and the 15 scans before it (placed by their own matches) averages that noise. Level
+// floor, true plan poses plus odometry noise, 1 cm range noise, 4 m keys, 60 m; three seeds.
+TEST_CASE("A key made of several scans keeps the pitch closer to the truth") {
+  vs_testing::RampSpec spec;
+  spec.grade = 0.0;
+  spec.grade_m = 80.0;
+  const sim::World world = vs_testing::RampWorld(spec);
+  double rms_one = 0.0, rms_many = 0.0;
+  for (const std::uint64_t seed : {3u, 4u, 5u}) {
+    const DriveResult one = DriveRamp(world, -5.0, 55.0, 0.02, 0.0, 55.0, seed, 0.0, true, 4.0, 1);
+    const DriveResult many = DriveRamp(world, -5.0, 55.0, 0.02, 0.0, 55.0, seed, 0.0, true, 4.0, 16);
+    CHECK(one.stats.failures == 0);
+    CHECK(many.stats.failures == 0);
+    CHECK(many.stats.keys >= 12);  // the key chain really ran
+    rms_one += one.pitch_error_rms_rad * one.pitch_error_rms_rad;
+    rms_many += many.pitch_error_rms_rad * many.pitch_error_rms_rad;
+  }
+  rms_one = std::sqrt(rms_one / 3.0), rms_many = std::sqrt(rms_many / 3.0);
+  UNSCOPED_INFO("pitch error RMS: 1 scan a key " << rms_one << " rad, 16 scans " << rms_many << " rad");
+  CHECK(rms_many < 0.7 * rms_one);
 }
 
 TEST_CASE("On a flat floor, standing still, the pose stays the identity") {
@@ -405,6 +438,10 @@ TEST_CASE("Params are validated") {
   params.key_references = 0;
   CHECK_FALSE(params.IsValid(&why));
   CHECK(why.find("key_references") != std::string::npos);
+  params = VerticalSlamParams{};
+  params.key_scans = 0;
+  CHECK_FALSE(params.IsValid(&why));
+  CHECK(why.find("key_scans") != std::string::npos);
 }
 
 }  // namespace
