@@ -46,7 +46,7 @@ bool WindowLine(const std::vector<Eigen::Vector2d>& p, const Eigen::Vector2d& or
     t_min = std::min(t_min, t), t_max = std::max(t_max, t);
     // Step 3's sigma across the line: a bend or a corner leaves a return farther off.
     const double sigma_m = std::max(params.range_sigma_m * std::abs((p[j] - origin).normalized().dot(n)),
-                                    params.surface_sigma_m);
+                                    params.straight_sigma_m_min);
     if (std::abs((p[j] - mean).dot(n)) > params.straight_sigmas * sigma_m) return false;
   }
   segment->a = mean + t_min * d;
@@ -130,6 +130,7 @@ bool PlaneMatchParams::IsValid(std::string* why) const {
   if (!(segment_m_max > 0.0)) return fail("segment_m_max must be > 0");
   if (!(window_m > 0.0)) return fail("window_m must be > 0");
   if (!(straight_sigmas > 0.0)) return fail("straight_sigmas must be > 0");
+  if (!(straight_sigma_m_min > 0.0)) return fail("straight_sigma_m_min must be > 0");
   if (!(gate_m_min > 0.0 && gate_m_max >= gate_m_min)) return fail("0 < gate_m_min <= gate_m_max");
   if (!(gate_rms_factor > 0.0)) return fail("gate_rms_factor must be > 0");
   if (!(range_sigma_m > 0.0) || !(surface_sigma_m > 0.0)) return fail("range_sigma_m and surface_sigma_m must be > 0");

@@ -15,7 +15,10 @@
 //   1. Reference lines: each reference return with its neighbours in beam order (the two
 //      next to it, then out to window_m; never across a gap of segment_m_max) gives a line
 //      by principal axes, kept as a segment over the window's extent if every window point
-//      lies within straight_sigmas of its sigma across the line (step 3) of it. Near the laser the window averages many noisy
+//      lies within straight_sigmas of its sigma across the line (step 3, but floored at
+//      straight_sigma_m_min, not surface_sigma_m: with the 2 mm floor three sparse roof returns
+//      across the foot of a 5 % grade, 4 mm off straight, passed as a tilted line, and while
+//      weaving level returns slid along it read as pitch). Near the laser the window averages many noisy
 //      returns (raw chords between returns 1 cm apart with 1 cm noise point anywhere and
 //      would grip the forward direction); far away it is the chord through three sparse
 //      returns; a window across a corner or a floor's bend is not straight and is dropped,
@@ -54,6 +57,7 @@ struct PlaneMatchParams {
   double segment_m_max = 30.0;         // a longer chord spans a gap (a drift opening, beyond range)
   double window_m = 0.3;               // reference returns averaged into one line near the laser
   double straight_sigmas = 3.0;        // a window point farther off its line (in sigmas): bent
+  double straight_sigma_m_min = 5e-4;  // smallest sigma in that test (2 mm, surface_sigma_m, let a 5 % bend through)
   double gate_m_max = 0.3;             // first correspondence gate: a key's worth of guess error
   double gate_m_min = 0.03;            // gate floor: a few range sigmas
   double gate_rms_factor = 3.0;
@@ -72,6 +76,7 @@ struct PlaneMatchParams {
     v.Field("segment_m_max", segment_m_max, "m", "longest chord between reference returns");
     v.Field("window_m", window_m, "m", "reference returns averaged into one line");
     v.Field("straight_sigmas", straight_sigmas, "", "a window point this many sigmas off its line: bent");
+    v.Field("straight_sigma_m_min", straight_sigma_m_min, "m", "smallest sigma of a window point in that test");
     v.Field("gate_m_max", gate_m_max, "m", "first correspondence gate");
     v.Field("gate_m_min", gate_m_min, "m", "smallest correspondence gate");
     v.Field("gate_rms_factor", gate_rms_factor, "", "gate as a multiple of the RMS residual");

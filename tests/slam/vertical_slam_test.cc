@@ -199,6 +199,47 @@ TEST_CASE("A known pitch and height step between two noise-free scans is recover
   CHECK(m.T_ref_scan.yaw_rad == Approx(0.0).margin(1e-5));
 }
 
+// Yawed 5.4 degrees on the level floor 15 m before a 5 % grade, the vertical plane meets the
+// side wall 21 m ahead, so its last roof returns are sparse and straddle the roof's bend at the
+// foot of the grade: three returns 1.5 and 2.2 m apart, the last 19 mm up. A window through
+// them deviates 4 mm from straight; with a 2 mm floor on the straightness test's sigma
+// (straight_sigma_m_min = surface_sigma_m, as before) it passed as a line, tilted, and level
+// returns 13 cm along it were read as a pitch of 0.13 mrad, noise-free, with the true guess:
+// the weaving runs' positive lean (docs/notes-vertical-lean.md).
+TEST_CASE("A window of sparse returns across a slight bend is no line") {
+  vs_testing::RampSpec spec;
+  spec.grade_m = 30.0;
+  const sim::World world = vs_testing::RampWorld(spec);
+  sim::LaserParams exact;
+  exact.range_sigma_m = 0.0;
+  sim::Rng rng(1);
+  // The eval's weave (0.3 m, 20 m wavelength) at its start and 0.133 m later.
+  auto plan_at = [](double s_m) {
+    const double k = 2.0 * 3.14159265358979323846 / 20.0;
+    return Pose2{-15.0 + s_m, 0.3 * std::sin(k * s_m), std::atan(0.3 * k * std::cos(k * s_m))};
+  };
+  const Pose2 plan_a = plan_at(0.0), plan_b = plan_at(20 * 0.0066666);
+  auto plane_of = [&](const vs_testing::Reading& r) {
+    PlaneScan plane = ToPlane(r.vertical);
+    const WallCrossing wall = FindWallCrossing(ScanToPointCloud(r.horizontal, kHorizontalMount), kVerticalMount.y_m,
+                                               VerticalFilterParams{});
+    REQUIRE(wall.grazed);
+    DropBeyond(wall.forward_m - VerticalFilterParams{}.wall_margin_m, &plane.points);
+    return plane;
+  };
+  const PlaneScan a = plane_of(vs_testing::Sense(world, plan_a, exact, rng));
+  const PlaneScan b = plane_of(vs_testing::Sense(world, plan_b, exact, rng));
+  const Pose2 guess{Between(plan_a, plan_b).x_m, 0.0, 0.0};  // the truth: level floor, no pitch
+  const PlaneMatchResult now = MatchPlaneScans(a, b, guess, PlaneMatchParams{});
+  PlaneMatchParams before;
+  before.straight_sigma_m_min = before.surface_sigma_m;
+  const PlaneMatchResult then = MatchPlaneScans(a, b, guess, before);
+  REQUIRE(now.ok());
+  REQUIRE(then.ok());
+  CHECK(std::abs(now.T_ref_scan.yaw_rad) < 1e-6);
+  CHECK(std::abs(then.T_ref_scan.yaw_rad) > 5e-5);  // the case shows the bend (0.13 mrad)
+}
+
 // The joint match (VerticalSlamParams::key_references > 1): an earlier scan brought into the
 // reference's frame by the true pose pulls the match to the same truth; a reference given twice
 // changes nothing but the weights' scale.
