@@ -153,7 +153,7 @@ void Core::Home(bool rear, StepOutput* out) {
   const std::optional<Pose2> raw = RawPose();
   if (!params_.homing.enabled || !raw) return;
   const double odometer_m = odometry_.odometer_m();
-  if (odometer_m < StartHoming::kStillM) {
+  if (odometer_m < StartHoming::kStillM && homing_.WantsStart(rear)) {
     homing_.ObserveStart(rear ? ScanToPointCloud(*last_rear_scan_, T_base_rear_)
                               : ScanToPointCloud(*last_horizontal_scan_, T_base_horizontal_),
                          rear, *raw, odometer_m);
@@ -348,8 +348,8 @@ constexpr double kPassageMemoryM = 10.0;  // a passage seen within this much tra
 // were measured on the approach. So on the kBackUpStops-th stop at one place, with a narrow
 // passage (1.2-1.8 m, wall_centring step 6) measured within the last kPassageMemoryM of
 // travel, the vehicle reverses kBackUpM, steering onto that passage's axis as the retract does
-// onto a drift's (ReverseCentringCurvature: it is a line either way), then sweeps and plans
-// again with room to line up. Without such a passage no back-up starts.
+// onto a drift's (ReverseCentringCurvature: it is a line either way), then follows the same
+// plan again (BackUp says why). Without such a passage no back-up starts.
 void Core::MaybeStartBackUp() {
   if (!nav_available_ || reflex_stops_here_ < kBackUpStops || backups_here_ >= kBackUpsMax || !passage_line_) return;
   if (odometry_.odometer_m() - passage_line_->seen_odometer_m > kPassageMemoryM) return;

@@ -87,6 +87,10 @@ double StartHoming::FromStartM(const Pose2& T_odom_base, double odometer_m) cons
     return std::hypot(pose.x_m - start_.x_m, pose.y_m - start_.y_m);
   }
   if (route_.size() < 2) return std::numeric_limits<double>::infinity();
+  return AlongRouteM(odometer_m);
+}
+
+double StartHoming::AlongRouteM(double odometer_m) const {
   return std::max(0.0, route_along_m_.back() - (odometer_m - retract_odometer_m_));
 }
 
@@ -105,7 +109,7 @@ Point2 StartHoming::RoutePoint(double along_m) const {
 
 Pose2 StartHoming::RoutePose(const Pose2& T_odom_base, double odometer_m) const {
   if (route_.size() < 2 || !(route_along_m_.back() > 0.0)) return Correct(T_odom_base);
-  const double along_m = std::max(0.0, route_along_m_.back() - (odometer_m - retract_odometer_m_));
+  const double along_m = AlongRouteM(odometer_m);
   const Point2 at = RoutePoint(along_m);
   // The route's direction over kDirectionM either side: one 0.5 m segment turns with every
   // centimetre the breadcrumbs wander. The vehicle lies along it, facing either way (it may

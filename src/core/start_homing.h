@@ -79,6 +79,8 @@ class StartHoming {
 
   explicit StartHoming(const HomingParams& params) : params_(params) {}
 
+  // Whether step 1 still wants a scan of this laser (the caller converts it only then).
+  bool WantsStart(bool rear) const { return !(rear ? have_rear_ : have_front_); }
   // Step 1, for every scan (front or rear) of a step with a pose; keeps the first of each.
   void ObserveStart(const PointCloud2& scan_base, bool rear, const Pose2& T_odom_base, double odometer_m);
 
@@ -107,6 +109,7 @@ class StartHoming {
   bool corrected() const { return corrected_; }
 
  private:
+  double AlongRouteM(double odometer_m) const;  // step 2's distance from the start, >= 0
   Point2 RoutePoint(double along_m) const;  // arc length from breadcrumbs[0], clamped
   std::optional<Event> Match(const PointCloud2& front_base, const PointCloud2& rear_base, const Pose2& T_odom_base);
   bool Exceeds(const Pose2& delta) const;

@@ -49,6 +49,17 @@ bool HasEvent(const std::vector<Event>& events, const std::string& name) {
   return std::any_of(events.begin(), events.end(), [&](const Event& e) { return e.name == name; });
 }
 
+// Homing with the start's scans of `world` taken at the origin, in retract from the end of a
+// 40 m straight route (odometer 40).
+StartHoming HomedAtOrigin(const std::vector<Segment>& world) {
+  StartHoming homing{HomingParams{}};
+  const Pose2 start{0.0, 0.0, 0.0};
+  homing.ObserveStart(ScanOf(world, start, kFront), false, start, 0.0);
+  homing.ObserveStart(ScanOf(world, start, kRear), true, start, 0.0);
+  homing.BeginRetract(StraightRoute(40.0), Pose2{40.0, 0.0, 0.0}, 40.0);
+  return homing;
+}
+
 }  // namespace
 
 TEST_CASE("homing: the route's point at the odometer's distance back from the retract's start") {
@@ -142,11 +153,7 @@ TEST_CASE("homing: odometry on the route keeps its pose; odometry turned off it 
 
 TEST_CASE("homing: a match where the face behind the start is in view moves the pose onto the truth") {
   const std::vector<Segment> world = Drift(-5.0);
-  StartHoming homing{HomingParams{}};
-  const Pose2 start{0.0, 0.0, 0.0};
-  homing.ObserveStart(ScanOf(world, start, kFront), false, start, 0.0);
-  homing.ObserveStart(ScanOf(world, start, kRear), true, start, 0.0);
-  homing.BeginRetract(StraightRoute(40.0), Pose2{40.0, 0.0, 0.0}, 40.0);
+  StartHoming homing = HomedAtOrigin(world);
   // The truth is 6 m from the start, 0.2 m left, heading 0.04 rad; odometry (on the route, so
   // no hand-over) thinks 7.5 m, on the axis, heading 0.
   const Pose2 truth{6.0, 0.2, 0.04};
@@ -200,11 +207,7 @@ TEST_CASE("homing: the reference's walls are lines, so a match does not slide to
 TEST_CASE("homing: in a featureless stretch the match is refused and the pose stays") {
   // The start 200 m along a 400 m drift: both end faces and the cross-cut beyond 80 m.
   std::vector<Segment> world = {{-100, 2.25, 500, 2.25}, {-100, -2.25, 500, -2.25}};
-  StartHoming homing{HomingParams{}};
-  const Pose2 start{0.0, 0.0, 0.0};
-  homing.ObserveStart(ScanOf(world, start, kFront), false, start, 0.0);
-  homing.ObserveStart(ScanOf(world, start, kRear), true, start, 0.0);
-  homing.BeginRetract(StraightRoute(40.0), Pose2{40.0, 0.0, 0.0}, 40.0);
+  StartHoming homing = HomedAtOrigin(world);
   const Pose2 truth{6.0, 0.2, 0.04};
   const Pose2 odometry{7.5, 0.0, 0.0};
   const std::vector<Event> events =
