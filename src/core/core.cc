@@ -187,6 +187,9 @@ void Core::AfterDecision(const Observation& obs, SupervisorOutput* decision, Ste
     if (change.to == MissionState::kScan) sweep_.Clear();
     if (change.to == MissionState::kRetract) {
       if (const std::optional<Pose2> raw = RawPose()) homing_.BeginRetract(route_.route(), *raw, odometry_.odometer_m());
+      retract_plan_active_ = false;
+      retract_plans_made_ = 0;
+      retract_planning_over_ = !nav_available_ || params_.nav.retract_plans == 0 || route_sweeps_.empty();
     }
     if (change.to != MissionState::kExplore) backing_up_ = false;
     if (change.to != MissionState::kExplore && path_active_) {
@@ -199,6 +202,7 @@ void Core::AfterDecision(const Observation& obs, SupervisorOutput* decision, Ste
   if (nav_available_ && sweep_ended && supervisor_.state == MissionState::kExplore) {
     PlanAfterSweep(obs, decision, out);
   }
+  if (supervisor_.state == MissionState::kRetract && !retract_plan_active_ && !retract_planning_over_) PlanRetract(out);
 }
 
 // A sweep this far from the previous one sees the previous one's blind band.
@@ -260,6 +264,7 @@ void Core::PlanAfterSweep(const Observation& obs, SupervisorOutput* decision, St
     previous_sweep_ = sweep_.points();
     previous_sweep_pose_ = *pose;
     have_previous_sweep_ = true;
+    KeepRouteSweep(*pose);
   }
   const std::string figures = std::to_string(plan.points) + " points, " + std::to_string(plan.expansions) +
                               " expansions, goal radius " + Fixed2(plan.goal_radius_m) + " m";
@@ -437,6 +442,133 @@ std::optional<WallCentring> Core::RetractWallCentring() const {
   return MeasureWallCentring(*last_horizontal_scan_, T_base_horizontal_, params_.wall_centring, corridor_width_m_);
 }
 
+// The sweeps the retract plans over (route_sweeps_). A sweep sees the ground from its blind
+// band (~1.8 m ahead of the vehicle's centre) to ~10 m ahead, so the ground of a stretch
+// ending goal_ahead_m behind a point was seen by sweeps taken up to ~goal_ahead_m + 2 m before
+// it. Kept: every sweep taken within (retract_plans + 1) * goal_ahead_m of the newest, and the
+// first one beyond (it sees into that reach); at most kRouteSweepsMax (~2 MB each). A sweep
+// taken within kSweepMovedM of the newest replaces it (a sweep again after a reflex stop or
+// a failed plan sees the same ground).
+constexpr std::size_t kRouteSweepsMax = 12;
+
+void Core::KeepRouteSweep(const Pose2& T_odom_base) {
+  if (params_.nav.retract_plans == 0) return;
+  auto distance_m = [&](const KeptSweep& sweep) {
+    return std::hypot(T_odom_base.x_m - sweep.T_odom_base.x_m, T_odom_base.y_m - sweep.T_odom_base.y_m);
+  };
+  if (route_sweeps_.empty() || distance_m(route_sweeps_.front()) >= kSweepMovedM) {
+    route_sweeps_.insert(route_sweeps_.begin(), KeptSweep{});
+  }
+  route_sweeps_.front().points = sweep_.points();
+  route_sweeps_.front().T_odom_base = T_odom_base;
+  const double reach_m = static_cast<double>(params_.nav.retract_plans + 1) * params_.nav.goal_ahead_m;
+  while (route_sweeps_.size() > kRouteSweepsMax ||
+         (route_sweeps_.size() >= 2 && distance_m(route_sweeps_[route_sweeps_.size() - 2]) >= reach_m)) {
+    route_sweeps_.pop_back();
+  }
+}
+
+// The retract's next goal: the breadcrumb goal_ahead_m back along the route from the vehicle
+// (by the route's length, from the newest breadcrumb left). nullopt when less route than
+// that is left: the start is near, the route leads.
+std::optional<Point2> Core::RetractGoal(const Pose2& T_odom_base) const {
+  const std::vector<Point2>& crumbs = route_.route().breadcrumbs;
+  if (crumbs.empty()) return std::nullopt;
+  Point2 from{T_odom_base.x_m, T_odom_base.y_m};
+  double along_m = 0.0;
+  for (std::size_t i = crumbs.size(); i-- > 0;) {
+    along_m += std::hypot(crumbs[i].x_m - from.x_m, crumbs[i].y_m - from.y_m);
+    from = crumbs[i];
+    if (along_m >= params_.nav.goal_ahead_m) return crumbs[i];
+  }
+  return std::nullopt;
+}
+
+// The retract through the planner (nav/navigator.h step 6; docs/navigation.md item 21): from
+// where explore blocked, retract_plans stretches of goal_ahead_m are planned backwards over
+// the last sweeps of the way in, with the reduced stand-off, and followed; then the recorded
+// route leads (breadcrumbs, the walls seen now, homing near the start). Why not the whole way:
+// the kept sweeps are placed with the odometry pose of the way in, and odometry drifts on as
+// the vehicle drives back (0.2 rad over 600 m in mathies), so a sweep 15 m back is still where
+// the vehicle finds it and one 100 m back is not; the walls seen now are. A plan that fails
+// (the sweeps do not reach, the start "in collision" with a wall the drift has moved) hands
+// over to the route with an event: a false "blocked" on the way out would strand the vehicle,
+// and what blocks the way out stops it anyway (the reflex, T18).
+void Core::PlanRetract(StepOutput* out) {
+  const std::optional<Pose2> pose = CurrentPose();
+  auto hand_over = [&](const std::string& why) {
+    retract_planning_over_ = true;
+    out->events.push_back(Event{"retract_route", why + "; the recorded route leads from here"});
+  };
+  if (!pose) return;
+  if (retract_plans_made_ >= params_.nav.retract_plans) return hand_over(std::to_string(retract_plans_made_) + " stretches planned");
+  if (homing_.corrected()) return hand_over("homing has corrected the pose");
+  const std::optional<Point2> goal = RetractGoal(*pose);
+  if (!goal) return hand_over("less than " + Fixed2(params_.nav.goal_ahead_m) + " m of route left");
+  const double yaw_rad = std::atan2(goal->y_m - pose->y_m, goal->x_m - pose->x_m);
+  nav::PlanRequest request;
+  request.sweep = &route_sweeps_.front().points;
+  static const std::vector<terrain::Point3> kNone;
+  request.previous_sweep = route_sweeps_.size() > 1 ? &route_sweeps_[1].points : &kNone;
+  for (std::size_t i = 2; i < route_sweeps_.size(); ++i) request.older_sweeps.push_back(&route_sweeps_[i].points);
+  request.T_odom_base = *pose;
+  request.corridor_yaw_rad = yaw_rad;
+  request.grid_yaw_rad = yaw_rad;
+  request.reversing = true;
+  request.goal_odom = *goal;
+  if (params_.wall_centring.enabled && last_horizontal_scan_) {
+    const std::optional<WallCentring> walls = RetractWallCentring();
+    if (walls && !walls->one_sided) request.grid_yaw_rad = pose->yaw_rad + walls->corridor_yaw_rad;
+    if (walls && !walls->one_sided && walls->width_m <= params_.wall_centring.narrow_width_m_max) {
+      request.narrow_width_m = walls->width_m;
+    } else if (const auto behind = NarrowPassageBehind()) {
+      request.narrow_width_m = behind->width_m;
+    }
+  }
+  nav::NavigatorParams nav = params_.nav;
+  nav.length_margin_m = params_.nav.retract_length_margin_m;
+  const nav::NavPlan plan = nav::PlanAhead(request, nav, params_.vehicle, astar_workspace_.get());
+  const std::string figures = std::to_string(plan.points) + " points, " + std::to_string(plan.expansions) +
+                              " expansions, goal radius " + Fixed2(plan.goal_radius_m) + " m";
+  if (!plan.ok) return hand_over("retract plan failed: " + plan.why + " (" + figures + ")");
+  ++retract_plans_made_;
+  retract_plan_ = adit::Route{};
+  retract_plan_.breadcrumbs.assign(plan.path.rbegin(), plan.path.rend());  // the goal is the "start"
+  retract_plan_.spacing_m = params_.route.breadcrumb_spacing_m;
+  retract_plan_active_ = true;
+  out->events.push_back(Event{"retract_plan", "path " + Fixed2(plan.length_m) + " m back, cost " + Fixed2(plan.cost) +
+                                                  ", stand-off " + Fixed2(plan.length_margin_m) + " m, " + figures});
+}
+
+// A planned stretch, reversing along it by the route follower's pure pursuit (its goal is the
+// route's "start"). Only between walls narrower than narrow_width_m_max do the walls steer, as
+// in explore: the plan is a cell coarse. nullopt once the stretch is done (the next step
+// plans the next one) or when there is none.
+std::optional<Command> Core::FollowRetractPlan(const Pose2& T_odom_base) {
+  if (!retract_plan_active_) return std::nullopt;
+  if (homing_.corrected()) {  // the pose jumped: the plan's frame is gone
+    retract_plan_active_ = false;
+    retract_planning_over_ = true;
+    return std::nullopt;
+  }
+  RouteFollowResult follow = FollowRouteBackwards(&retract_plan_, T_odom_base, params_.vehicle, params_.route);
+  if (follow.start_reached) {
+    retract_plan_active_ = false;
+    return std::nullopt;
+  }
+  if (params_.wall_centring.enabled && last_horizontal_scan_) {
+    const auto walls = RetractWallCentring();
+    if (walls && !walls->one_sided) corridor_width_m_ = walls->width_m;
+    if (walls && !walls->one_sided && walls->width_m <= params_.wall_centring.narrow_width_m_max) {
+      const double curvature_inv_m = ReverseCentringCurvature(*walls, params_.wall_centring, 0.0);
+      follow.command.curvature_inv_m = curvature_inv_m;
+      follow.command.speed_mps = -params_.route.retract_speed_mps /
+                                 (1.0 + params_.route.turn_slowdown_m * std::abs(curvature_inv_m));
+    }
+  }
+  return follow.command;
+}
+
 Command Core::Behave(MissionState state) {
   if (state == MissionState::kExplore) return Explore();
   const std::optional<Pose2> pose = CurrentPose();
@@ -444,6 +576,10 @@ Command Core::Behave(MissionState state) {
     if (!pose) return Command{};
     RouteFollowResult follow = FollowRouteBackwards(&route_.mutable_route(), *pose, params_.vehicle, params_.route);
     route_start_reached_ = follow.start_reached;
+    // (The route's breadcrumbs are passed either way, so the route takes over where it is.)
+    if (!follow.start_reached) {
+      if (std::optional<Command> planned = FollowRetractPlan(*pose)) return *planned;
+    }
     // Breadcrumbs say how far and which way; the side walls, when both are seen, say where
     // the middle is (odometry drift moves the breadcrumbs, not the walls).
     if (params_.wall_centring.enabled && !follow.command.stop && last_horizontal_scan_) {

@@ -13,7 +13,9 @@
 //      a back-up onto a narrow passage's axis after reflex stops at its mouth
 //      (docs/navigation.md item 20), or, without the planner, the widest gap (the route is
 //      recorded either way, but not while backing up);
-//      retract -> reverse along the route; anything else -> stop;
+//      retract -> reverse: first along stretches planned backwards over the last sweeps
+//      of the way in (PlanRetract, nav/navigator.h step 6), then along the route;
+//      anything else -> stop;
 //   5. command limits: clamp to the vehicle, then the safety reflex, then the speed ramp;
 //   6. heartbeat telemetry when due.
 // The planner (nav/navigator.h) runs when the sensor table has a tilt laser, nav.enabled is
@@ -81,6 +83,10 @@ class Core {
   double WallOffsetForBreadcrumb(const Pose2& pose) const;
   void SteerByNarrowWalls(const Pose2& T_odom_base, Command* command) const;
   std::optional<WallCentring> RetractWallCentring() const;
+  void KeepRouteSweep(const Pose2& T_odom_base);
+  void PlanRetract(StepOutput* out);
+  std::optional<Point2> RetractGoal(const Pose2& T_odom_base) const;
+  std::optional<Command> FollowRetractPlan(const Pose2& T_odom_base);
   std::optional<WallCentring> NarrowPassageBehind() const;
   MountPose TravelFrameRear() const;
   void CountReflexStop();
@@ -126,6 +132,17 @@ class Core {
   std::optional<PassageLine> passage_line_;
   std::vector<terrain::Point3> older_sweep_;     // the one before, taken elsewhere
   bool have_older_sweep_ = false;
+  // The retract's plans (PlanRetract): the last sweeps of the way in, newest first, each taken
+  // at least kSweepMovedM from the next (a sweep again where one was taken replaces it).
+  struct KeptSweep {
+    std::vector<terrain::Point3> points;  // odometry frame
+    Pose2 T_odom_base;                    // where it was taken
+  };
+  std::vector<KeptSweep> route_sweeps_;
+  adit::Route retract_plan_;                // the planned stretch as breadcrumbs: its goal first
+  bool retract_plan_active_ = false;   // the retract follows retract_plan_
+  bool retract_planning_over_ = true;  // the recorded route alone leads from here
+  std::int64_t retract_plans_made_ = 0;
   nav::FollowedPath path_;
   bool path_active_ = false;                    // explore has a path to follow
   std::string path_wanted_ = "no plan yet";     // why not, when !path_active_

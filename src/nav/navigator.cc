@@ -136,6 +136,10 @@ bool NavigatorParams::IsValid(std::string* why) const {
   if (!(squeeze_m >= 0.0 && squeeze_m <= 0.3)) return fail("squeeze_m must be in [0, 0.3]");
   if (!(smooth_half_window >= 0 && smooth_half_window <= 10)) return fail("smooth_half_window must be in [0, 10]");
   if (!(length_margin_m >= 0.0 && length_margin_m <= 5.0)) return fail("length_margin_m must be in [0, 5]");
+  if (!(retract_plans >= 0 && retract_plans <= 100)) return fail("retract_plans must be in [0, 100]");
+  if (!(retract_length_margin_m >= 0.0 && retract_length_margin_m <= length_margin_m)) {
+    return fail("retract_length_margin_m must be in [0, length_margin_m]");
+  }
   if (!(first_sweep_blind_m >= 0.0 && std::isfinite(first_sweep_blind_m))) return fail("first_sweep_blind_m must be >= 0");
   if (!lane.IsValid(&sub)) return fail("lane: " + sub);
   if (!terrain.IsValid(&sub)) return fail("terrain: " + sub);
@@ -236,11 +240,17 @@ NavPlan PlanAhead(const PlanRequest& request, const NavigatorParams& params, con
   const std::vector<terrain::Point3> sweep = frame.ToGrid(*request.sweep);
   std::vector<terrain::Point3> previous;
   if (request.previous_sweep != nullptr) previous = frame.ToGrid(*request.previous_sweep);
+  std::vector<std::vector<terrain::Point3>> older;
+  older.reserve(request.older_sweeps.size());
+  for (const std::vector<terrain::Point3>* points : request.older_sweeps) older.push_back(frame.ToGrid(*points));
   PlanRequest rotated = request;
   rotated.sweep = &sweep;
   rotated.previous_sweep = request.previous_sweep != nullptr ? &previous : nullptr;
+  rotated.older_sweeps.clear();
+  for (const std::vector<terrain::Point3>& points : older) rotated.older_sweeps.push_back(&points);
   rotated.T_odom_base.yaw_rad = request.T_odom_base.yaw_rad - frame.yaw_rad;  // position: the pivot
   rotated.corridor_yaw_rad = request.corridor_yaw_rad - frame.yaw_rad;
+  if (request.goal_odom) rotated.goal_odom = frame.ToGrid(request.goal_odom->x_m, request.goal_odom->y_m);
   rotated.grid_yaw_rad.reset();
   NavPlan plan = PlanAheadOnAxes(rotated, params, real_vehicle, workspace);
   for (Point2& p : plan.path) p = frame.ToOdom(p);
@@ -259,8 +269,8 @@ NavPlan PlanWithMargin(const PlanRequest& request, const NavigatorParams& params
   vehicle.length_m += 2.0 * length_margin_m;
   vehicle.width_m -= 2.0 * squeeze_m;
   const Pose2& pose = request.T_odom_base;
-  plan.goal = Point2{pose.x_m + params.goal_ahead_m * std::cos(request.corridor_yaw_rad),
-                     pose.y_m + params.goal_ahead_m * std::sin(request.corridor_yaw_rad)};
+  plan.goal = request.goal_odom.value_or(Point2{pose.x_m + params.goal_ahead_m * std::cos(request.corridor_yaw_rad),
+                                                pose.y_m + params.goal_ahead_m * std::sin(request.corridor_yaw_rad)});
 
   // 1. Centre the map on the vehicle, corner on the cell grid (so cells of successive maps
   //    line up and a point never changes cell between plans).
@@ -268,26 +278,32 @@ NavPlan PlanWithMargin(const PlanRequest& request, const NavigatorParams& params
   const double cell_m = terrain_params.cell_m;
   terrain_params.origin_x_m = std::floor((pose.x_m - 0.5 * terrain_params.size_x_m) / cell_m) * cell_m;
   terrain_params.origin_y_m = std::floor((pose.y_m - 0.5 * terrain_params.size_y_m) / cell_m) * cell_m;
-  const std::vector<terrain::Point3> points = MergeSweeps(*request.sweep, request.previous_sweep, terrain_params);
+  std::vector<terrain::Point3> points = MergeSweeps(*request.sweep, request.previous_sweep, terrain_params);
+  for (const std::vector<terrain::Point3>* older : request.older_sweeps) {
+    points = MergeSweeps(points, older, terrain_params);  // step 6: cells still without points
+  }
   if (request.sweep->empty()) return Fail(plan, "the sweep has no points");
   Outcome<terrain::TerrainMap> map = terrain::BuildTerrainMap(points, terrain_params, real_vehicle);
   if (!map.ok()) return Fail(plan, "the sweep is unusable: " + map.error().message);
   plan.points = map.value().points_used;
 
   // 2. What the vehicle stands on.
-  MarkKnownUnderVehicle(pose, request.previous_sweep == nullptr, params, real_vehicle, vehicle, &map.value());
+  MarkKnownUnderVehicle(pose, request.previous_sweep == nullptr && !request.reversing, params, real_vehicle, vehicle, &map.value());
   plan.cells_unknown = map.value().cells_unknown;
   plan.cells_untraversable = map.value().cells_untraversable;
 
   // 3. Centre the goal across the corridor, then C-space and A*.
-  if (params.centre_goal) {
+  if (params.centre_goal && !request.goal_odom) {
     plan.goal = CentreAcross(map.value(), plan.goal, request.corridor_yaw_rad, params.centre_reach_m);
   }
   Outcome<plan::CSpace> cspace = plan::BuildCSpace(terrain::CostGrid(map.value()), params.footprint, vehicle);
   if (!cspace.ok()) return Fail(plan, "C-space: " + cspace.error().message);
-  plan.goal = CheapestLane(cspace.value(), params.astar, plan.goal, Point2{pose.x_m, pose.y_m}, request.corridor_yaw_rad,
-                           params.lane);
-  const plan::PlanResult result = plan::PlanPath(cspace.value(), pose, plan.goal, params.astar, workspace, request.corridor_yaw_rad);
+  if (!request.goal_odom) {
+    plan.goal = CheapestLane(cspace.value(), params.astar, plan.goal, Point2{pose.x_m, pose.y_m},
+                             request.corridor_yaw_rad, params.lane);
+  }
+  const double goal_yaw_rad = request.reversing ? WrapAngle(request.corridor_yaw_rad + M_PI) : request.corridor_yaw_rad;
+  const plan::PlanResult result = plan::PlanPath(cspace.value(), pose, plan.goal, params.astar, workspace, goal_yaw_rad);
   plan.expansions = result.expansions;
   plan.searches = result.searches;
   plan.goal_radius_m = result.goal_radius_m;

@@ -42,6 +42,11 @@
 //      drift 0.02 rad off an axis (odometry's heading drift) crosses a cell row every 5 m,
 //      and in a 1.5 m passage, where only the heading bin along the walls fits a 1.2 m
 //      vehicle, no lattice path stayed inside the free band (narrow_passage seeds 2-3).
+//   6. The retract plans with the same steps, backwards (PlanRequest::reversing): the goal
+//      the breadcrumb goal_ahead_m back along the recorded route (PlanRequest::goal_odom: the
+//      lane explore chose on the way in, where it was driven; the sweeps and the breadcrumbs
+//      share the way in's odometry), a goal state facing the way the vehicle faces (it never turns round: A*'s lattice moves backwards as well as forwards), over
+//      the sweeps kept from the way in, with retract_length_margin_m of stand-off.
 //   4. A result says why it failed: the sweep is unusable (no points, NaN, none in the
 //      map), the vehicle's start is in collision, no goal cell is reachable, the budget is
 //      spent, or the only paths cost too much. Any failure means "blocked".
@@ -83,6 +88,11 @@ struct NavigatorParams {
   double length_margin_m = 1.0;      // planned footprint = vehicle + this at each end: a stand-off
                                      // from what blocks the way (no lateral margin: a 1.5 m
                                      // passage leaves a 1.2 m vehicle 0.15 m a side)
+  // Step 6, the retract (core/core.h): plans backwards over the sweeps kept, with a smaller
+  // stand-off (the "reduced safety margin": the way was driven, and the vehicle
+  // must be able to back out of the place explore stopped short of).
+  std::int64_t retract_plans = 2;       // stretches of goal_ahead_m planned at the retract's start; 0: route only
+  double retract_length_margin_m = 0.3; // the retract's stand-off at each end
   LaneParams lane;                   // step 3: the goal moves to the cheapest lane across (nav/cheapest_lane.h)
   terrain::TerrainParams terrain;    // origin_*: overwritten, the map is centred on the vehicle
   plan::FootprintParams footprint;
@@ -100,6 +110,8 @@ struct NavigatorParams {
     v.Field("centre_goal", centre_goal, "", "move the goal across the corridor to the middle of the traversable span");
     v.Field("smooth_half_window", smooth_half_window, "", "the path is smoothed over +-this many points before it is followed (0: off)");
     v.Field("length_margin_m", length_margin_m, "m", "the planned footprint is this much longer at each end: stand-off from obstacles");
+    v.Field("retract_plans", retract_plans, "", "retract: stretches planned backwards over the kept sweeps before the recorded route alone leads (0: none)");
+    v.Field("retract_length_margin_m", retract_length_margin_m, "m", "retract: the planned footprint's stand-off at each end (reduced from length_margin_m)");
     v.Field("first_sweep_blind_m", first_sweep_blind_m, "m", "first sweep only: unseen floor this far ahead of the bumper is taken as clear");
     v.Group("lane", lane, "the goal's lane across the corridor, chosen by the C-space's price");
     v.Group("terrain", terrain, "2.5-D terrain map of a sweep (origin is set per plan)");
@@ -123,6 +135,16 @@ struct PlanRequest {
   // vehicle or just ahead of it (control/wall_centring.h steps 5-6: there the walls steer);
   // nullopt: none.
   std::optional<double> narrow_width_m;
+  // Step 6: sweeps older than previous_sweep, newest first; each fills only cells the newer
+  // ones left without points (as previous_sweep does for sweep).
+  std::vector<const std::vector<terrain::Point3>*> older_sweeps;
+  // Step 6: the vehicle backs along corridor_yaw_rad, facing the other way: the goal lies
+  // goal_ahead_m along corridor_yaw_rad and a goal state faces corridor_yaw_rad + pi. The
+  // first-sweep rule of step 2 never applies (the ground was driven).
+  bool reversing = false;
+  // Step 6: the goal itself (odometry frame), kept where it is -- neither centred across the
+  // corridor nor moved to the cheapest lane; nullopt: goal_ahead_m along corridor_yaw_rad.
+  std::optional<Point2> goal_odom;
 };
 
 struct NavPlan {

@@ -234,3 +234,73 @@ TEST_CASE("navigator: the floor under A*'s start footprint counts as stood on, n
     }
   }
 }
+
+namespace {
+
+// Step 6: the vehicle at the origin facing +x backs out towards -x over the sweeps of the
+// way in: `newest` where explore stopped, then the older ones (newest first).
+nav::NavPlan PlanBack(const std::vector<Point3>& newest, const std::vector<Point3>& previous,
+                      const std::vector<const std::vector<Point3>*>& older) {
+  nav::PlanRequest request;
+  request.sweep = &newest;
+  request.previous_sweep = &previous;
+  request.older_sweeps = older;
+  request.T_odom_base = Pose2{0.0, 0.0, 0.0};
+  request.corridor_yaw_rad = M_PI;
+  request.reversing = true;
+  nav::NavigatorParams params;
+  params.length_margin_m = params.retract_length_margin_m;
+  return nav::PlanAhead(request, params, VehicleParams{}, nullptr);
+}
+
+}  // namespace
+
+TEST_CASE("navigator: the retract plans backwards, facing the way it faced, goal_ahead_m back") {
+  const std::vector<Point3> newest = Corridor(1.8, 10.0);
+  const std::vector<Point3> previous = Corridor(-8.0, 1.8);
+  const nav::NavPlan plan = PlanBack(newest, previous, {});
+  REQUIRE(plan.ok);
+  CHECK(plan.path.front().x_m == 0.0);
+  CHECK(plan.path.back().x_m == Approx(-5.0).margin(0.6));
+  CHECK(std::abs(plan.path.back().y_m) < 0.6);
+  // Straight back, no turn: a 2 m vehicle cannot turn round in 4 m with its stand-off, and
+  // the path never swings out to try.
+  for (const Point2& p : plan.path) CHECK(std::abs(p.y_m) < 0.6);
+  CHECK(plan.length_m == Approx(5.0).margin(0.7));
+  // A wall behind at x = -3 blocks it, with the reason.
+  std::vector<Point3> walled = previous;
+  for (double y = -2.0; y <= 2.0; y += 0.05) {
+    for (double z = 0.0; z <= 2.4; z += 0.05) walled.push_back({-3.0, y, z});
+  }
+  const nav::NavPlan blocked = PlanBack(newest, walled, {});
+  CHECK_FALSE(blocked.ok);
+  CHECK_FALSE(blocked.why.empty());
+}
+
+TEST_CASE("navigator: older sweeps fill the cells the newer ones did not measure") {
+  // The newest sweep sees ahead, the previous one the 3 m behind the vehicle; the ground
+  // from 3 m to 10 m back was seen only by the sweep before that.
+  const std::vector<Point3> newest = Corridor(1.8, 10.0);
+  const std::vector<Point3> previous = Corridor(-3.0, 1.8);
+  const std::vector<Point3> older = Corridor(-10.0, -2.5);
+  CHECK_FALSE(PlanBack(newest, previous, {}).ok);  // the goal 5 m back lies in unknown cells
+  const nav::NavPlan plan = PlanBack(newest, previous, {&older});
+  REQUIRE(plan.ok);
+  CHECK(plan.path.back().x_m == Approx(-5.0).margin(0.6));
+  // An older sweep's points never override a newer sweep's cells: a false wall in it
+  // across the ground the previous sweep measured leaves the path.
+  std::vector<Point3> older_with_wall = older;
+  for (double y = -2.0; y <= 2.0; y += 0.05) {
+    for (double z = 0.0; z <= 2.4; z += 0.05) older_with_wall.push_back({-1.0, y, z});
+  }
+  CHECK(PlanBack(newest, previous, {&older_with_wall}).ok);
+}
+
+TEST_CASE("navigator: the retract's stand-off must not exceed explore's") {
+  nav::NavigatorParams params;
+  std::string why;
+  CHECK(params.IsValid(&why));
+  params.retract_length_margin_m = params.length_margin_m + 0.1;
+  CHECK_FALSE(params.IsValid(&why));
+  CHECK(why.find("retract_length_margin_m") != std::string::npos);
+}
