@@ -40,6 +40,7 @@ bool VerticalSlamParams::IsValid(std::string* why) const {
   if (key_references < 1 || key_references > 16) return fail("key_references must be in [1, 16]");
   if (!(reference_distance_m_max > 0.0)) return fail("reference_distance_m_max must be > 0");
   if (key_scans < 1 || key_scans > 64) return fail("key_scans must be in [1, 64]");
+  if (!heading_matcher.IsValid(why)) return false;
   if (!matcher.IsValid(why)) return false;
   return filters.IsValid(why);
 }
@@ -78,6 +79,8 @@ void VerticalSlam::MakeKey(std::vector<PlaneScan> key_set) {
   // (docs/vertical-slam.md).
   T_world_key_ = T_world_base_;
   T_map_base_h_at_key_ = T_map_base_h_;
+  horizontal_at_key_ = horizontal_base_;
+  has_horizontal_increment_ = false;
   u_horizontal_since_key_m_ = 0.0;
   T_key_base_plane_ = Pose2{};
   ++stats_.keys;
@@ -138,9 +141,37 @@ void VerticalSlam::PlaceKey(const PlaneScan& plane) {
   T_world_base_ = T_world_key_ * KeyToBase(T_key_base_plane_);
 }
 
+// The horizontal motion since the newest key: the horizontal estimate's, or (a new key being
+// placed, key_heading_from_scans) the match of the horizontal returns.
+Pose2 VerticalSlam::HorizontalSinceKey() const {
+  return has_horizontal_increment_ ? horizontal_increment_ : Between(T_map_base_h_at_key_, T_map_base_h_);
+}
+
+// The horizontal returns now against those at the newest key, from the horizontal estimate's
+// increment: heading and lateral step (side walls fix both; the forward distance, which they
+// often leave free, stays the plane match's). False: not matched, the estimate's increment stands.
+bool VerticalSlam::MatchKeyHeading() {
+  if (!params_.key_heading_from_scans || horizontal_at_key_.size() < params_.heading_matcher.points_min ||
+      horizontal_base_.size() < params_.heading_matcher.points_min) {
+    return false;
+  }
+  const Pose2 guess = Between(T_map_base_h_at_key_, T_map_base_h_);
+  // The returns in beam order in the base frame; the laser's position is not given here, so the
+  // beams' incidence (the weights) is taken from the base origin.
+  PlaneScan reference, scan;
+  reference.points = horizontal_at_key_;
+  scan.points = horizontal_base_;
+  const PlaneMatchResult m = MatchPlaneScans(reference, scan, guess, params_.heading_matcher);
+  if (!m.ok()) return false;
+  horizontal_increment_ = Pose2{guess.x_m, m.T_ref_scan.y_m, m.T_ref_scan.yaw_rad};
+  has_horizontal_increment_ = true;
+  ++stats_.heading_matched_keys;
+  return true;
+}
+
 // Step 5: forward, height and pitch from the plane; lateral and yaw from the horizontal.
 Eigen::Isometry3d VerticalSlam::KeyToBase(const Pose2& T_key_base_plane) const {
-  const Pose2 h = Between(T_map_base_h_at_key_, T_map_base_h_);
+  const Pose2 h = HorizontalSinceKey();
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   T.linear() = (Eigen::AngleAxisd(h.yaw_rad, Eigen::Vector3d::UnitZ()) *
                 Eigen::AngleAxisd(-T_key_base_plane.yaw_rad, Eigen::Vector3d::UnitY()))
@@ -219,13 +250,14 @@ VerticalSlamUpdate VerticalSlam::AddVerticalScan(TimeUs time_us, const LaserScan
   T_world_base_ = T_world_key_ * KeyToBase(T_key_base_plane_);  // step 5
   update.T_world_base = T_world_base();
 
-  const Pose2 h = Between(T_map_base_h_at_key_, T_map_base_h_);  // step 6
+  const Pose2 h = HorizontalSinceKey();  // step 6
   const bool moved = std::abs(T_key_base_plane_.x_m) >= params_.key_distance_m ||
                      std::abs(T_key_base_plane_.yaw_rad) >= params_.key_pitch_rad ||
                      std::abs(h.yaw_rad) >= params_.key_yaw_rad;
   if (update.matched && moved) {
     std::vector<PlaneScan> key_set{plane};
     for (PlaneScan& s : RecentInScanFrame()) key_set.push_back(std::move(s));  // before PlaceKey moves the pose
+    if (MatchKeyHeading()) T_world_base_ = T_world_key_ * KeyToBase(T_key_base_plane_);
     PlaceKey(plane);
     update.T_world_base = T_world_base();
     MakeKey(std::move(key_set));

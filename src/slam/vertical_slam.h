@@ -24,7 +24,9 @@
 //      distance, height and pitch from the plane match and lateral motion and yaw from the
 //      horizontal increment since the key.
 //   6. Key scan: after key_distance_m forward, key_pitch_rad of pitch or key_yaw_rad of yaw
-//      since the key, the scan becomes a key.
+//      since the key, the scan becomes a key. Its heading change and lateral step since the
+//      previous key are then matched on the horizontal returns (key_heading_from_scans), and
+//      it is placed by one joint match against all scans of the previous key (key_scans).
 //   A failed match (too few points, no fit) keeps the guess -- dead reckoning on the
 //   horizontal estimate at the last pitch -- and says why; a scan with enough points then
 //   restarts the key chain, so the next scans match again.
@@ -84,6 +86,18 @@ struct VerticalSlamParams {
   // The new key scan alone is matched: its own noise cancels (placed by it, then a reference).
   // 1: the key scan alone.
   std::int64_t key_scans = 16;
+  // Key to key, the heading change and lateral step come from matching the new key's
+  // horizontal returns against the previous key's (the plane matcher, slam/vertical_plane_matcher.h,
+  // on the horizontal plane: side walls seen at grazing incidence are what it is made for; the
+  // horizontal estimate's increment as the guess and its prior on the forward distance), not
+  // from the horizontal estimate.
+  // Why: the plane match cannot see a heading error, and the vehicle's climb per metre is the
+  // grade times the cosine of its heading off the fall line, so a heading error E (wheel
+  // odometry: 0.005 rad/sqrt(m), 0.01 rad a 4 m key, summed key to key) loses about
+  // grade * E^2 / 2 of climb per metre; over 300 m that was the weaving runs' largest error
+  // (docs/notes-vertical-lean.md). false: the horizontal estimate's increment, as before.
+  bool key_heading_from_scans = true;
+  PlaneMatchParams heading_matcher;
   PlaneMatchParams matcher;
   VerticalFilterParams filters;
 
@@ -96,6 +110,9 @@ struct VerticalSlamParams {
     v.Field("key_references", key_references, "", "keys a new key is matched against (newest included)");
     v.Field("reference_distance_m_max", reference_distance_m_max, "m", "an earlier key farther back is not matched");
     v.Field("key_scans", key_scans, "", "scans a key is made of (the key scan and those just before it)");
+    v.Field("key_heading_from_scans", key_heading_from_scans, "",
+            "key-to-key heading and lateral step from the horizontal returns");
+    v.Group("heading_matcher", heading_matcher, "matcher of the key-to-key horizontal returns (slam/vertical_plane_matcher.h)");
     v.Group("matcher", matcher, "vertical-plane matcher (slam/vertical_plane_matcher.h)");
     v.Group("filters", filters, "wall-grazing and floor-hit filters (slam/vertical_slam_filters.h)");
   }
@@ -123,6 +140,7 @@ struct VerticalSlamStats {
   std::int64_t keys = 0;
   std::int64_t degenerate = 0;
   std::int64_t wall_filtered_scans = 0;
+  std::int64_t heading_matched_keys = 0;  // keys whose heading came from the horizontal returns
 };
 
 class VerticalSlam {
@@ -152,6 +170,8 @@ class VerticalSlam {
   std::vector<PlaneScan> RecentInScanFrame() const;
   PlaneScan InKeyFrame(const PlaneScan& scan, const Eigen::Isometry3d& T_world_scan) const;
   Eigen::Isometry3d KeyToBase(const Pose2& T_key_base_plane) const;
+  Pose2 HorizontalSinceKey() const;
+  bool MatchKeyHeading();
 
   VerticalSlamParams params_;
   Eigen::Isometry3d T_world_base_;
@@ -175,6 +195,9 @@ class VerticalSlam {
   Pose2 T_map_base_h_at_key_;       // horizontal estimate when the newest key was made
   Pose2 T_map_base_h_at_scan_;      // horizontal estimate at the last vertical scan
   PointCloud2 horizontal_base_;     // latest horizontal returns
+  PointCloud2 horizontal_at_key_;   // the horizontal returns when the newest key was made
+  bool has_horizontal_increment_ = false;  // horizontal_increment_ replaces the estimate's (a new key)
+  Pose2 horizontal_increment_;      // key to now, from the horizontal returns
   PointCloud2 last_plane_points_;   // latest vertical plane points, for the floor-hit filter
   VerticalSlamStats stats_;
 };

@@ -18,11 +18,13 @@
 //                      [--key-scans 16]: scans a key is made of (VerticalSlamParams::key_scans)
 //                      [--key-references 3] [--reference-distance 14] (m): the earlier keys
 //                      a new key is matched against (VerticalSlamParams)
+//                      [--no-key-heading]: key-to-key heading from the horizontal estimate
+//                      (VerticalSlamParams::key_heading_from_scans false)
 //                      [--width 4] (m): drift width  [--wall-margin 0.3] (m): VerticalFilterParams
 //                      [--scans D] (m): a row per scan over the first D m (plan x, height
 //                      error, pitch error, new key, wall points dropped)
 //                      [--keys]: a row per key scan (plan x, height error m, pitch error mrad,
-//                      the horizontal estimate's forward error m)
+//                      the horizontal estimate's forward error m, heading error mrad)
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -48,6 +50,7 @@ struct Options {
   bool use_truth = false;  // the true plan pose as the horizontal estimate (isolates the vertical part)
   bool wall_filter = true;
   bool floor_filter = true;
+  bool key_heading = VerticalSlamParams{}.key_heading_from_scans;
   double print_scans_m = 0.0;  // > 0: a row per scan over this first distance
   bool print_keys = false;  // a row per key scan: its height, pitch and forward errors
   double speed_mps = 0.5;
@@ -89,6 +92,8 @@ Options Parse(int argc, char** argv) {
       o.wall_filter = false;
     } else if (a == "--key-references") {
       o.key_references = std::atoll(next());
+    } else if (a == "--no-key-heading") {
+      o.key_heading = false;
     } else if (a == "--key-scans") {
       o.key_scans = std::atoll(next());
     } else if (a == "--reference-distance") {
@@ -162,6 +167,7 @@ int main(int argc, char** argv) {
   params.key_yaw_rad = o.key_yaw_rad;
   params.key_references = o.key_references;
   params.key_scans = o.key_scans;
+  params.key_heading_from_scans = o.key_heading;
   params.filters.wall_margin_m = o.wall_margin_m;
   params.reference_distance_m_max = o.reference_distance_m;
   std::string why;
@@ -222,8 +228,9 @@ int main(int argc, char** argv) {
     }
     if (o.print_keys && update.new_key) {
       // Forward error: the horizontal estimate's plan distance since the start minus the true one.
-      std::printf("key %10.2f %+10.4f %+10.4f %+10.4f\n", plan.x_m, error_z_m, 1e3 * error_pitch_rad,
-                  (T_map_base.x_m - first_h_x_m) - (plan.x_m - x0_m));
+      std::printf("key %10.2f %+10.4f %+10.4f %+10.4f %+10.4f\n", plan.x_m, error_z_m, 1e3 * error_pitch_rad,
+                  (T_map_base.x_m - first_h_x_m) - (plan.x_m - x0_m),
+                  1e3 * std::remainder(update.T_world_base.yaw_rad - truth.yaw_rad, 2.0 * kPi));
     }
     if (s_m >= next_print_m) {
       std::printf("%10.1f %10.3f %+10.3f %+12.3f\n", plan.x_m, truth.z_m, error_z_m, 1e3 * error_pitch_rad);
@@ -234,11 +241,12 @@ int main(int argc, char** argv) {
   std::printf("grade %.0f m at %.1f %%: height error at the top of the grade %+.3f m; largest %+.3f m at x %.1f m;"
               " largest pitch error %.3f mrad\n",
               spec.grade_m, 100.0 * spec.grade, top_error_m, worst_z_m, worst_at_m, 1e3 * worst_pitch_rad);
-  std::printf("vertical scans %lld: matched %lld, failed %lld, degenerate %lld, keys %lld, wall-filtered %lld;"
+  std::printf("vertical scans %lld: matched %lld, failed %lld, degenerate %lld, keys %lld (heading matched %lld), wall-filtered %lld;"
               " horizontal scans with floor/roof hits dropped %lld (%lld beams); horizontal %s\n",
               static_cast<long long>(st.scans), static_cast<long long>(st.matched),
               static_cast<long long>(st.failures), static_cast<long long>(st.degenerate),
-              static_cast<long long>(st.keys), static_cast<long long>(st.wall_filtered_scans),
+              static_cast<long long>(st.keys), static_cast<long long>(st.heading_matched_keys),
+              static_cast<long long>(st.wall_filtered_scans),
               static_cast<long long>(floor_scans), static_cast<long long>(floor_dropped),
               o.use_slam2d ? "slam2d" : o.use_truth ? "truth" : "odometry");
   return std::abs(worst_z_m) <= 0.1 ? 0 : 1;

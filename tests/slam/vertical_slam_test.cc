@@ -35,6 +35,8 @@ struct DriveResult {
   double z_error_end_m = 0.0;
   double pitch_error_max_rad = 0.0;  // once the vehicle is settled on the grade
   double pitch_error_rms_rad = 0.0;  // over the same stretch
+  double yaw_error_key_max_rad = 0.0;  // over the same stretch, at the key scans (between keys the
+                                       // heading is the horizontal estimate's increment since the key)
   double truth_rise_m = 0.0;
   VerticalSlamStats stats;
 };
@@ -42,7 +44,8 @@ struct DriveResult {
 DriveResult DriveRamp(const sim::World& world, double x_from_m, double x_to_m, double step_m,
                       double settled_from_m, double settled_to_m, std::uint64_t seed, double weave_m = 0.0,
                       bool wall_filter = true, double key_distance_m = VerticalSlamParams{}.key_distance_m,
-                      std::int64_t key_scans = VerticalSlamParams{}.key_scans) {
+                      std::int64_t key_scans = VerticalSlamParams{}.key_scans,
+                      bool key_heading_from_scans = VerticalSlamParams{}.key_heading_from_scans) {
   sim::LaserParams laser;
   sim::Rng rng(seed);
   sim::OdometryModel odometry(sim::OdometryParams{}, 4);
@@ -58,6 +61,7 @@ DriveResult DriveRamp(const sim::World& world, double x_from_m, double x_to_m, d
   params.filters.wall_filter = wall_filter;
   params.key_distance_m = key_distance_m;
   params.key_scans = key_scans;
+  params.key_heading_from_scans = key_heading_from_scans;
   VerticalSlam slam(params, start);
   DriveResult result;
   double sum_sq_rad2 = 0.0;
@@ -79,6 +83,8 @@ DriveResult DriveRamp(const sim::World& world, double x_from_m, double x_to_m, d
     if (plan.x_m >= settled_from_m && plan.x_m <= settled_to_m) {
       const double e_rad = u.T_world_base.pitch_rad - truth.pitch_rad;
       result.pitch_error_max_rad = std::max(result.pitch_error_max_rad, std::abs(e_rad));
+      const double yaw_e_rad = std::remainder(u.T_world_base.yaw_rad - truth.yaw_rad, 2.0 * 3.14159265358979323846);
+      if (u.new_key) result.yaw_error_key_max_rad = std::max(result.yaw_error_key_max_rad, std::abs(yaw_e_rad));
       sum_sq_rad2 += e_rad * e_rad;
       ++settled;
     }
@@ -146,6 +152,35 @@ TEST_CASE("A key made of several scans keeps the pitch closer to the truth") {
   rms_one = std::sqrt(rms_one / 3.0), rms_many = std::sqrt(rms_many / 3.0);
   UNSCOPED_INFO("pitch error RMS: 1 scan a key " << rms_one << " rad, 16 scans " << rms_many << " rad");
   CHECK(rms_many < 0.7 * rms_one);
+}
+
+// Key to key, the heading comes from the horizontal returns (VerticalSlamParams::
+// key_heading_from_scans), not from wheel odometry's 0.005 rad/sqrt(m): the plane match cannot
+// see a heading error, and off the fall line by E the vehicle climbs cos(E) of the grade
+// (weaving seed 7 over 300 m: -0.170 m with odometry's heading, -0.087 m with the scans').
+// Weaving up the 5 % grade, 60 m from the level start, three seeds: the largest heading error
+// of a key (the chain carries it; a scan between keys adds the horizontal estimate's increment).
+TEST_CASE("The key-to-key heading from the horizontal returns holds where wheel odometry drifts") {
+  vs_testing::RampSpec spec;
+  spec.grade_m = 60.0;
+  const sim::World world = vs_testing::RampWorld(spec);
+  double worst_scans = 0.0, worst_odometry = 0.0;
+  for (const std::uint64_t seed : {3u, 4u, 7u}) {
+    const DriveResult scans = DriveRamp(world, -5.0, 55.0, 0.02, 0.0, 55.0, seed, 0.3, true,
+                                        VerticalSlamParams{}.key_distance_m, VerticalSlamParams{}.key_scans, true);
+    const DriveResult odometry = DriveRamp(world, -5.0, 55.0, 0.02, 0.0, 55.0, seed, 0.3, true,
+                                           VerticalSlamParams{}.key_distance_m, VerticalSlamParams{}.key_scans, false);
+    CHECK(scans.stats.failures == 0);
+    CHECK(scans.stats.keys >= 20);  // the key chain really ran (weaving: a key per 0.05 rad of yaw too)
+    CHECK(scans.stats.heading_matched_keys >= scans.stats.keys - 2);
+    CHECK(odometry.stats.heading_matched_keys == 0);
+    UNSCOPED_INFO("seed " << seed << ": largest heading error " << scans.yaw_error_key_max_rad << " rad from the scans, "
+                          << odometry.yaw_error_key_max_rad << " rad from odometry");
+    worst_scans = std::max(worst_scans, scans.yaw_error_key_max_rad);
+    worst_odometry = std::max(worst_odometry, odometry.yaw_error_key_max_rad);
+  }
+  CHECK(worst_scans < 0.003);
+  CHECK(worst_scans < 0.3 * worst_odometry);
 }
 
 TEST_CASE("On a flat floor, standing still, the pose stays the identity") {
@@ -483,6 +518,9 @@ TEST_CASE("Params are validated") {
   params.key_scans = 0;
   CHECK_FALSE(params.IsValid(&why));
   CHECK(why.find("key_scans") != std::string::npos);
+  params = VerticalSlamParams{};
+  params.heading_matcher.guess_u_sigma_m = 0.0;
+  CHECK_FALSE(params.IsValid(&why));
 }
 
 }  // namespace
