@@ -1,12 +1,19 @@
 #include "slam/correlative_search.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <tuple>
+#include <utility>
 #include <vector>
 
 namespace adit {
 namespace {
+
+// Coarsest pyramid level: blocks of 64 x 64 offsets (6.4 m at 0.1 m); wider windows start
+// from several blocks.
+constexpr int kBranchAndBoundDepthMax = 6;
 
 // Step 1: the likelihood raster of the reference.
 struct LikelihoodGrid {
@@ -151,6 +158,205 @@ void ScoreYaw(const LikelihoodGrid& grid, const std::vector<Eigen::Vector2d>& po
   }
 }
 
+// Branch and bound (header, "With branch_and_bound"). Level h of the pyramid holds, at cell
+// (x, y), the largest grid cell of the block [x, x + 2^h) x [y, y + 2^h); cells outside the
+// grid count 0, as in ScoreYaw. Every level shares one layout, padded by 2^top - 1 cells
+// below the grid so that blocks starting left of or below it are stored too. Grid values
+// are 0..255, so a byte per cell.
+struct Pyramid {
+  int pad = 0;     // 2^top - 1: cell (x, y) is stored at (x + pad, y + pad)
+  int width = 0;   // grid.width + pad
+  int height = 0;  // grid.height + pad
+  std::vector<std::vector<std::uint8_t>> levels;
+
+  std::uint8_t At(int h, int x, int y) const {
+    const int ix = x + pad;
+    const int iy = y + pad;
+    if (ix < 0 || iy < 0 || ix >= width || iy >= height) return 0;
+    return levels[static_cast<std::size_t>(h)][static_cast<std::size_t>(iy) * width + ix];
+  }
+};
+
+Pyramid MakePyramid(const LikelihoodGrid& grid, int top) {
+  Pyramid pyramid;
+  pyramid.pad = (1 << top) - 1;
+  pyramid.width = grid.width + pyramid.pad;
+  pyramid.height = grid.height + pyramid.pad;
+  const int w = pyramid.width;
+  const int hgt = pyramid.height;
+  const std::size_t cells = static_cast<std::size_t>(w) * hgt;
+  pyramid.levels.resize(static_cast<std::size_t>(top) + 1);
+  std::vector<std::uint8_t>& base = pyramid.levels[0];
+  base.assign(cells, 0);
+  for (int y = 0; y < grid.height; ++y) {
+    const std::uint16_t* in = &grid.cells[static_cast<std::size_t>(y) * grid.width];
+    std::uint8_t* out = &base[static_cast<std::size_t>(y + pyramid.pad) * w + pyramid.pad];
+    for (int x = 0; x < grid.width; ++x) out[x] = static_cast<std::uint8_t>(in[x]);
+  }
+  std::vector<std::uint8_t> rows(cells);
+  for (int h = 1; h <= top; ++h) {
+    const int half = 1 << (h - 1);
+    const std::vector<std::uint8_t>& below = pyramid.levels[static_cast<std::size_t>(h) - 1];
+    // Level h at x = max(below at x, below at x + half), in x and then in y; beyond the
+    // stored cells the grid is 0, so the far edge keeps the value below.
+    for (int y = 0; y < hgt; ++y) {
+      const std::uint8_t* in = &below[static_cast<std::size_t>(y) * w];
+      std::uint8_t* out = &rows[static_cast<std::size_t>(y) * w];
+      for (int x = 0; x + half < w; ++x) out[x] = std::max(in[x], in[x + half]);
+      for (int x = std::max(0, w - half); x < w; ++x) out[x] = in[x];
+    }
+    std::vector<std::uint8_t>& level = pyramid.levels[static_cast<std::size_t>(h)];
+    level.resize(cells);
+    for (int y = 0; y < hgt; ++y) {
+      const std::uint8_t* in = &rows[static_cast<std::size_t>(y) * w];
+      std::uint8_t* out = &level[static_cast<std::size_t>(y) * w];
+      if (y + half < hgt) {
+        const std::uint8_t* up = &rows[static_cast<std::size_t>(y + half) * w];
+        for (int x = 0; x < w; ++x) out[x] = std::max(in[x], up[x]);
+      } else {
+        std::copy(in, in + w, out);
+      }
+    }
+  }
+  return pyramid;
+}
+
+struct Node {
+  int k = 0;       // yaw step
+  int dx0 = 0;     // the block's first offset, in cells
+  int dy0 = 0;
+  int h = 0;       // the block is 2^h x 2^h offsets (clipped to the window)
+  std::uint32_t bound = 0;
+};
+
+class BranchAndBound {
+ public:
+  BranchAndBound(const Pyramid& pyramid, int n, int n_yaw,
+                 const std::vector<std::vector<std::pair<int, int>>>& cells_per_yaw)
+      : pyramid_(pyramid), n_(n), n_yaw_(n_yaw), cells_per_yaw_(cells_per_yaw) {}
+
+  void Run(int top) {
+    std::vector<Node> nodes;
+    const int size = 1 << top;
+    for (int k = -n_yaw_; k <= n_yaw_; ++k) {
+      for (int dy0 = -n_; dy0 <= n_; dy0 += size) {
+        for (int dx0 = -n_; dx0 <= n_; dx0 += size) nodes.push_back(Bounded(Node{k, dx0, dy0, top, 0}));
+      }
+    }
+    SortByBound(&nodes);
+    for (const Node& node : nodes) Visit(node);
+  }
+
+  bool has_best = false;
+  std::uint32_t best_score = 0;
+  std::int64_t best_offset2 = 0;
+  int best_k = 0, best_dx = 0, best_dy = 0;
+  std::int64_t offsets_scored = 0;
+
+ private:
+  Node Bounded(Node node) {
+    std::uint32_t sum = 0;
+    for (const auto& [cx, cy] : cells_per_yaw_[node.k + n_yaw_]) sum += pyramid_.At(node.h, cx + node.dx0, cy + node.dy0);
+    node.bound = sum;
+    ++offsets_scored;
+    return node;
+  }
+
+  // Highest bound first (then a fixed order): only the speed depends on the order.
+  static bool HigherBound(const Node& a, const Node& b) {
+    if (a.bound != b.bound) return a.bound > b.bound;
+    return std::tie(a.k, a.dy0, a.dx0) < std::tie(b.k, b.dy0, b.dx0);
+  }
+  static void SortByBound(std::vector<Node>* nodes) { std::sort(nodes->begin(), nodes->end(), HigherBound); }
+
+  static std::int64_t MinSquare(int lo, int hi) {
+    if (lo <= 0 && hi >= 0) return 0;
+    const std::int64_t a = std::min(std::abs(lo), std::abs(hi));
+    return a * a;
+  }
+
+  // Could a leaf of this block win (step 3's order) against the best so far?
+  bool MayWin(const Node& node) const {
+    if (!has_best || node.bound > best_score) return true;
+    if (node.bound < best_score) return false;
+    const int size = 1 << node.h;
+    const std::int64_t offset2_min = MinSquare(node.dx0, std::min(n_, node.dx0 + size - 1)) +
+                                     MinSquare(node.dy0, std::min(n_, node.dy0 + size - 1)) +
+                                     std::int64_t{node.k} * node.k;
+    return offset2_min <= best_offset2;
+  }
+
+  void Visit(const Node& node) {
+    if (!MayWin(node)) return;
+    if (node.h == 0) {
+      const std::int64_t offset2 = std::int64_t{node.dx0} * node.dx0 + std::int64_t{node.dy0} * node.dy0 +
+                                   std::int64_t{node.k} * node.k;
+      const bool better = !has_best || node.bound > best_score ||
+                          (node.bound == best_score &&
+                           (offset2 < best_offset2 ||
+                            (offset2 == best_offset2 &&
+                             std::tie(node.k, node.dy0, node.dx0) < std::tie(best_k, best_dy, best_dx))));
+      if (better) {
+        has_best = true;
+        best_score = node.bound;
+        best_offset2 = offset2;
+        best_k = node.k;
+        best_dx = node.dx0;
+        best_dy = node.dy0;
+      }
+      return;
+    }
+    const int half = 1 << (node.h - 1);
+    std::array<Node, 4> children;
+    int count = 0;
+    for (int cy = 0; cy < 2; ++cy) {
+      const int dy0 = node.dy0 + cy * half;
+      if (dy0 > n_) continue;
+      for (int cx = 0; cx < 2; ++cx) {
+        const int dx0 = node.dx0 + cx * half;
+        if (dx0 > n_) continue;
+        children[count++] = Bounded(Node{node.k, dx0, dy0, node.h - 1, 0});
+      }
+    }
+    for (int i = 1; i < count; ++i) {  // insertion sort of at most 4
+      for (int j = i; j > 0 && HigherBound(children[j], children[j - 1]); --j) std::swap(children[j], children[j - 1]);
+    }
+    for (int i = 0; i < count; ++i) Visit(children[i]);
+  }
+
+  const Pyramid& pyramid_;
+  const int n_;
+  const int n_yaw_;
+  const std::vector<std::vector<std::pair<int, int>>>& cells_per_yaw_;
+};
+
+// The scan's cells at each yaw of the window (the same arithmetic as ScoreYaw; points far
+// outside the grid score nothing and are left out).
+std::vector<std::vector<std::pair<int, int>>> CellsPerYaw(const LikelihoodGrid& grid,
+                                                          const std::vector<Eigen::Vector2d>& points_m,
+                                                          const Pose2& guess, int n_yaw,
+                                                          const CorrelativeSearchParams& params) {
+  std::vector<std::vector<std::pair<int, int>>> cells(static_cast<std::size_t>(2 * n_yaw + 1));
+  const double res_m = params.resolution_m;
+  for (int k = -n_yaw; k <= n_yaw; ++k) {
+    Pose2 pose = guess;
+    pose.yaw_rad = WrapAngle(guess.yaw_rad + k * params.yaw_step_rad);
+    const double c = std::cos(pose.yaw_rad);
+    const double s = std::sin(pose.yaw_rad);
+    std::vector<std::pair<int, int>>& out = cells[static_cast<std::size_t>(k + n_yaw)];
+    out.reserve(points_m.size());
+    for (const Eigen::Vector2d& p : points_m) {
+      const double x_m = pose.x_m + c * p.x() - s * p.y();
+      const double y_m = pose.y_m + s * p.x() + c * p.y();
+      const double fx = std::floor((x_m - grid.x0_m) / res_m);
+      const double fy = std::floor((y_m - grid.y0_m) / res_m);
+      if (std::abs(fx) > 1e9 || std::abs(fy) > 1e9) continue;
+      out.emplace_back(static_cast<int>(fx), static_cast<int>(fy));
+    }
+  }
+  return cells;
+}
+
 }  // namespace
 
 std::uint16_t CorrelativeKernelLevel(double x) { return Levels()(x); }
@@ -190,6 +396,25 @@ CorrelativeSearchResult CorrelativeSearch(const PointCloud2& reference, const Po
   const std::vector<Eigen::Vector2d> points_m = Subsample(scan, params.points_max);
   const int n = static_cast<int>(std::floor(params.window_xy_m / params.resolution_m));
   const int n_yaw = static_cast<int>(std::floor(params.window_yaw_rad / params.yaw_step_rad));
+  if (params.branch_and_bound) {
+    const std::vector<std::vector<std::pair<int, int>>> cells = CellsPerYaw(grid, points_m, T_ref_scan_guess, n_yaw, params);
+    int top = 0;
+    while ((1 << top) < 2 * n + 1 && top < kBranchAndBoundDepthMax) ++top;
+    const Pyramid pyramid = MakePyramid(grid, top);
+    BranchAndBound search(pyramid, n, n_yaw, cells);
+    search.Run(top);
+    result.offsets_scored = search.offsets_scored;
+    result.score = static_cast<double>(search.best_score) / (255.0 * static_cast<double>(points_m.size()));
+    result.found = search.best_score > 0;
+    if (result.found) {
+      const double yaw_rad = WrapAngle(T_ref_scan_guess.yaw_rad + search.best_k * params.yaw_step_rad);
+      result.T_ref_scan = Pose2{T_ref_scan_guess.x_m + search.best_dx * params.resolution_m,
+                                T_ref_scan_guess.y_m + search.best_dy * params.resolution_m, yaw_rad};
+    } else {
+      result.failure = "correlative search: no scan point lands near the reference";
+    }
+    return result;
+  }
   const int side = 2 * n + 1;
   std::vector<std::uint32_t> accumulator(static_cast<std::size_t>(side) * side);
   std::uint32_t best_score = 0;
@@ -212,6 +437,7 @@ CorrelativeSearchResult CorrelativeSearch(const PointCloud2& reference, const Po
       }
     }
   }
+  result.offsets_scored = static_cast<std::int64_t>(side) * side * (2 * n_yaw + 1);
   result.score = static_cast<double>(best_score) / (255.0 * static_cast<double>(points_m.size()));
   result.found = best_score > 0;
   if (!result.found) {

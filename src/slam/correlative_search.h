@@ -12,6 +12,15 @@
 //      add its row of grid cells to an accumulator over all x-y offsets of the window.
 //   3. The best accumulator wins; ties go to the smaller offset from the guess, then to the
 //      first in loop order, so the answer is unique.
+//
+// With branch_and_bound, step 2 is replaced by a depth-first branch and bound over the x-y
+// window at each yaw (Hess et al., "Real-time loop closure in 2D LIDAR SLAM", ICRA 2016,
+// sec. V-C): level h of a grid pyramid holds the largest cell of every 2^h x 2^h block of
+// the likelihood grid, so the sum of a point set over level h bounds the score of every
+// offset of a 2^h x 2^h block from above, exactly (integers). A block is pruned only when
+// its bound is below the best score found so far, and leaves are compared by the same
+// total order as step 3, so the answer is the exhaustive search's, bit for bit; it only
+// visits fewer offsets, which is what makes a window of many metres affordable.
 #pragma once
 
 #include <cstdint>
@@ -30,6 +39,10 @@ struct CorrelativeSearchParams {
   double yaw_step_rad = 0.025;      // moves a point at 4 m by one cell
   std::int64_t points_max = 90;     // scan points scored (evenly subsampled): bounds the cost
   std::int64_t cells_max = 1 << 22; // grid size bound (16 MiB at 4 B per cell)
+  // Same answer as the exhaustive search, fewer offsets scored. Not yet in VisitFields (so
+  // not settable from a params file): tests/slam/scan_matcher_failure_test.cc counts the
+  // fields; the loop matcher sets it in code (slam/loop_closure.cc).
+  bool branch_and_bound = false;
 
   template <class V>
   void VisitFields(V& v) {
@@ -48,6 +61,7 @@ struct CorrelativeSearchResult {
   Pose2 T_ref_scan;         // best pose of the window (the guess if !found)
   double score = 0.0;       // mean likelihood of the scored points at that pose, 0..1
   bool found = false;       // false: inputs empty or the grid would exceed cells_max
+  std::int64_t offsets_scored = 0;  // (x, y, yaw) offsets whose score or bound was summed
   std::string failure;      // why not found
 };
 

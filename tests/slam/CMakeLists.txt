@@ -20,3 +20,7 @@ adit_add_test(robust_optimizer_test
 adit_add_test(trajectory_error_test
   trajectory_error_test.cc
   LIBS adit_slam)
+# The correlative search's branch and bound against the exhaustive search.
+adit_add_test(correlative_search_test
+  correlative_search_test.cc
+  LIBS adit_scan_matching)
