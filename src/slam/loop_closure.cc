@@ -9,10 +9,12 @@ namespace adit::slam {
 ScanMatchParams DefaultLoopMatcherParams() {
   ScanMatchParams params;
   params.correlative_always = true;
-  params.correlative.window_xy_m = 2.5;
+  params.correlative.window_xy_m = 6.0;
   params.correlative.window_yaw_rad = 0.4;
+  params.correlative.branch_and_bound = true;
   params.correlative.points_max = 150;   // a local map has thousands of points
   params.correspondence_m_max = 0.3;     // after the search ICP starts within half a cell
+  params.iterations_max = 60;            // two large clouds: 30 stopped true revisits short
   return params;
 }
 

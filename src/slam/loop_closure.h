@@ -24,13 +24,16 @@
 
 namespace adit::slam {
 
-// The loop matcher's defaults: always search first, over +-2.5 m and +-0.4 rad (drift since
-// the last visit; 1.5 m gave a slightly worse Intel figure, 0.345 vs 0.343 m).
+// The loop matcher's defaults: always search first, over +-6 m and +-0.4 rad (drift since
+// the last visit: on the simulator's bruceton log the second pass's guesses were 3.4-5.4 m
+// off, outside the former +-2.5 m), by branch and bound (the exhaustive answer, exactly);
+// ICP up to 60 iterations (at 30, true revisits fitting 0.93-1.0 of their points failed
+// "did not converge"). docs/notes-sim-slam.md, session 8.
 ScanMatchParams DefaultLoopMatcherParams();
 
 struct LoopClosureParams {
   bool enabled = true;                  // false: consecutive edges only
-  double search_radius_m = 10.0;        // anchors this close may overlap (maps are ~5 m long)
+  double search_radius_m = 15.0;        // anchors this close may overlap (maps ~5 m long, laser 30 m; 10 m: bruceton 0.51 m ATE, 15 m: 0.37)
   std::int64_t index_gap_min = 3;       // skip the last few maps: consecutive edges tie them
   std::int64_t candidates_max = 3;      // matches tried per new local map: bounds the cost
   double inlier_fraction_min = 0.6;     // step 3; a wrong corridor fits ~0.3-0.5

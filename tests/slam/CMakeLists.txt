@@ -9,6 +9,7 @@ adit_add_test(pose_graph_test
   LIBS adit_slam)
 # 2-D SLAM (slam2d, local maps, loop closure, occupancy grid) and the relations metric.
 adit_add_test(slam2d_test
+  loop_closure_test.cc
   relations_eval_test.cc
   slam2d_test.cc
   LIBS adit_slam)
