@@ -76,7 +76,10 @@ struct VerticalSlamParams {
   // A new key is placed by one more match against the newest key and up to key_references - 1
   // earlier keys at once (their points brought into the newest key's frame by the chain's own
   // poses), each no farther back than reference_distance_m_max. 1: the newest key only.
-  std::int64_t key_references = 1;
+  // 3 (session 8): with the key heading from the scans, elevation over 300 m of 5 % grade
+  // met 0.1 m on 40 of 40 runs (seeds 1-20, straight and weaving; largest 0.090 m), 1 gave
+  // 38 of 40 (largest 0.106 m) -- docs/results.md "Vertical SLAM".
+  std::int64_t key_references = 3;
   double reference_distance_m_max = 14.0;
   // A key is the key scan and up to key_scans - 1 matched scans just before it (brought into
   // its frame by their own matches); a new key scan is placed by one joint match against all

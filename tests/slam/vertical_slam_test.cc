@@ -45,7 +45,8 @@ DriveResult DriveRamp(const sim::World& world, double x_from_m, double x_to_m, d
                       double settled_from_m, double settled_to_m, std::uint64_t seed, double weave_m = 0.0,
                       bool wall_filter = true, double key_distance_m = VerticalSlamParams{}.key_distance_m,
                       std::int64_t key_scans = VerticalSlamParams{}.key_scans,
-                      bool key_heading_from_scans = VerticalSlamParams{}.key_heading_from_scans) {
+                      bool key_heading_from_scans = VerticalSlamParams{}.key_heading_from_scans,
+                      std::int64_t key_references = VerticalSlamParams{}.key_references) {
   sim::LaserParams laser;
   sim::Rng rng(seed);
   sim::OdometryModel odometry(sim::OdometryParams{}, 4);
@@ -62,6 +63,7 @@ DriveResult DriveRamp(const sim::World& world, double x_from_m, double x_to_m, d
   params.key_distance_m = key_distance_m;
   params.key_scans = key_scans;
   params.key_heading_from_scans = key_heading_from_scans;
+  params.key_references = key_references;
   VerticalSlam slam(params, start);
   DriveResult result;
   double sum_sq_rad2 = 0.0;
@@ -141,8 +143,9 @@ TEST_CASE("A key made of several scans keeps the pitch closer to the truth") {
   const sim::World world = vs_testing::RampWorld(spec);
   double rms_one = 0.0, rms_many = 0.0;
   for (const std::uint64_t seed : {3u, 4u, 5u}) {
-    const DriveResult one = DriveRamp(world, -5.0, 55.0, 0.02, 0.0, 55.0, seed, 0.0, true, 4.0, 1);
-    const DriveResult many = DriveRamp(world, -5.0, 55.0, 0.02, 0.0, 55.0, seed, 0.0, true, 4.0, 16);
+    // (Each key matched against the newest key only: the key's own scans are what is shown.)
+    const DriveResult one = DriveRamp(world, -5.0, 55.0, 0.02, 0.0, 55.0, seed, 0.0, true, 4.0, 1, true, 1);
+    const DriveResult many = DriveRamp(world, -5.0, 55.0, 0.02, 0.0, 55.0, seed, 0.0, true, 4.0, 16, true, 1);
     CHECK(one.stats.failures == 0);
     CHECK(many.stats.failures == 0);
     CHECK(many.stats.keys >= 12);  // the key chain really ran
@@ -152,6 +155,31 @@ TEST_CASE("A key made of several scans keeps the pitch closer to the truth") {
   rms_one = std::sqrt(rms_one / 3.0), rms_many = std::sqrt(rms_many / 3.0);
   UNSCOPED_INFO("pitch error RMS: 1 scan a key " << rms_one << " rad, 16 scans " << rms_many << " rad");
   CHECK(rms_many < 0.7 * rms_one);
+}
+
+// Each new key matched against the three newest keys at once (VerticalSlamParams::
+// key_references = 3, the default since session 8), not the newest alone: the step of the key
+// chain's pitch walk is then an average over more of the floor and roof, so the walk is
+// slower. Weaving 0.3 m up the 5 % grade, 100 m from the level start, three seeds.
+TEST_CASE("A key matched against three keys keeps the pitch closer to the truth than against one") {
+  vs_testing::RampSpec spec;
+  spec.grade_m = 100.0;
+  const sim::World world = vs_testing::RampWorld(spec);
+  double rms_one = 0.0, rms_three = 0.0;
+  for (const std::uint64_t seed : {3u, 4u, 5u}) {
+    const VerticalSlamParams d;
+    const DriveResult one = DriveRamp(world, -5.0, 100.0, 0.02, 0.0, 100.0, seed, 0.3, true, d.key_distance_m,
+                                      d.key_scans, d.key_heading_from_scans, 1);
+    const DriveResult three = DriveRamp(world, -5.0, 100.0, 0.02, 0.0, 100.0, seed, 0.3, true, d.key_distance_m,
+                                        d.key_scans, d.key_heading_from_scans, 3);
+    CHECK(one.stats.failures == 0);
+    CHECK(three.stats.failures == 0);
+    rms_one += one.pitch_error_rms_rad * one.pitch_error_rms_rad;
+    rms_three += three.pitch_error_rms_rad * three.pitch_error_rms_rad;
+  }
+  rms_one = std::sqrt(rms_one / 3.0), rms_three = std::sqrt(rms_three / 3.0);
+  UNSCOPED_INFO("pitch error RMS: against 1 key " << rms_one << " rad, against 3 keys " << rms_three << " rad");
+  CHECK(rms_three < 0.9 * rms_one);  // measured: 0.81x
 }
 
 // Key to key, the heading comes from the horizontal returns (VerticalSlamParams::
