@@ -205,6 +205,14 @@ void Core::AfterDecision(const Observation& obs, SupervisorOutput* decision, Ste
   if (supervisor_.state == MissionState::kRetract && !retract_plan_active_ && !retract_planning_over_) PlanRetract(out);
 }
 
+// The figures a plan event reports, for explore's plans and the retract's alike.
+namespace {
+std::string PlanFigures(const nav::NavPlan& plan) {
+  return std::to_string(plan.points) + " points, " + std::to_string(plan.expansions) + " expansions, goal radius " +
+         Fixed2(plan.goal_radius_m) + " m";
+}
+}  // namespace
+
 // A sweep this far from the previous one sees the previous one's blind band.
 constexpr double kSweepMovedM = 1.0;
 
@@ -266,8 +274,7 @@ void Core::PlanAfterSweep(const Observation& obs, SupervisorOutput* decision, St
     have_previous_sweep_ = true;
     KeepRouteSweep(*pose);
   }
-  const std::string figures = std::to_string(plan.points) + " points, " + std::to_string(plan.expansions) +
-                              " expansions, goal radius " + Fixed2(plan.goal_radius_m) + " m";
+  const std::string figures = PlanFigures(plan);
   if (plan.ok) {
     path_ = nav::FollowedPath{plan.path, false, 0};
     path_active_ = true;
@@ -528,8 +535,7 @@ void Core::PlanRetract(StepOutput* out) {
   nav::NavigatorParams nav = params_.nav;
   nav.length_margin_m = params_.nav.retract_length_margin_m;
   const nav::NavPlan plan = nav::PlanAhead(request, nav, params_.vehicle, astar_workspace_.get());
-  const std::string figures = std::to_string(plan.points) + " points, " + std::to_string(plan.expansions) +
-                              " expansions, goal radius " + Fixed2(plan.goal_radius_m) + " m";
+  const std::string figures = PlanFigures(plan);
   if (!plan.ok) return hand_over("retract plan failed: " + plan.why + " (" + figures + ")");
   ++retract_plans_made_;
   retract_plan_ = adit::Route{};
