@@ -39,9 +39,8 @@ struct CorrelativeSearchParams {
   double yaw_step_rad = 0.025;      // moves a point at 4 m by one cell
   std::int64_t points_max = 90;     // scan points scored (evenly subsampled): bounds the cost
   std::int64_t cells_max = 1 << 22; // grid size bound (16 MiB at 4 B per cell)
-  // Same answer as the exhaustive search, fewer offsets scored. Not yet in VisitFields (so
-  // not settable from a params file): tests/slam/scan_matcher_failure_test.cc counts the
-  // fields; the loop matcher sets it in code (slam/loop_closure.cc).
+  // Same answer as the exhaustive search, fewer offsets scored (see the top of this file).
+  // Off here; the loop matcher turns it on (slam/loop_closure.cc), where the window is wide.
   bool branch_and_bound = false;
 
   template <class V>
@@ -53,6 +52,7 @@ struct CorrelativeSearchParams {
     v.Field("yaw_step_rad", yaw_step_rad, "rad", "yaw step of the window");
     v.Field("points_max", points_max, "", "scan points scored, evenly subsampled");
     v.Field("cells_max", cells_max, "", "largest likelihood grid built, in cells");
+    v.Field("branch_and_bound", branch_and_bound, "", "exact branch and bound instead of scoring every offset");
   }
   bool IsValid(std::string* why) const;
 };

@@ -201,7 +201,7 @@ TEST_CASE("Parameters: defaults valid, every field described, bad values named")
   const ParamGroup tree = DescribeParams(params, "scan_matcher");
   CHECK(tree.fields.size() == 21);
   REQUIRE(tree.groups.size() == 1);
-  CHECK(tree.groups[0].fields.size() == 7);
+  CHECK(tree.groups[0].fields.size() == 8);
   params.points_min = 2;
   CHECK_FALSE(params.IsValid(&why));
   CHECK(why.find("points_min") == 0);
