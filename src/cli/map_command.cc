@@ -157,6 +157,9 @@ MapRun RunSlam(const LoadedLog& log, int laser_id, int odom_id, const slam::Slam
       next_report += log.frames.size() / 10;
     }
   }
+  // The end of the log: the last local map is finished and its loop candidates tried (a
+  // route that ends where it began closes only here), before any output is written.
+  slam.Finish();
   const slam::Slam2dStats& st = slam.stats();
   MapRun run{slam.Trajectory(), slam.graph(), "", ""};
   for (const slam::LoopClosureEvent& e : slam.loop_closure_events()) {

@@ -177,6 +177,7 @@ void Slam2d::Calibrate(const Pose2& odometry_increment, const Pose2& scan_increm
 
 Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountPose& T_base_sensor) {
   ADIT_CHECK(scans_.empty() || time_us >= scans_.back().time_us);
+  ADIT_CHECK(!finished_);
   Slam2dUpdate update;
   const PointCloud2 cloud_base = ScanToPointCloud(scan, T_base_sensor);
   ++stats_.scans;
@@ -354,6 +355,23 @@ bool Slam2d::TryLoopEdge(const GraphEdge& edge, LoopClosureEvent* event) {
   event->accepted = true;
   ++stats_.loop_closures;
   return true;
+}
+
+std::int64_t Slam2d::Finish() {
+  if (finished_) return 0;
+  finished_ = true;
+  if (maps_.empty() || maps_.back().finished) return 0;
+  FinishLocalMap(&maps_.back());
+  const std::int64_t last = maps_.back().index;
+  bool optimized = false;
+  const std::int64_t accepted = CloseLoops(scans_.back().time_us, last, &optimized);
+  // Once more over the whole graph: the consecutive edges since the last accepted closure
+  // were added at their own measurement (zero error), so this moves nothing unless a
+  // closure above left the optimiser short of its optimum.
+  ++stats_.optimizations;
+  Outcome<OptimizeResult> result = OptimizePoseGraph(graph_, params_.optimizer);
+  if (result.ok()) graph_ = result.value().graph;
+  return accepted;
 }
 
 Pose2 Slam2d::T_map_base() const {

@@ -18,6 +18,9 @@
 //      consecutive edge join the graph.
 //   5. Loop closure for the map just finished (slam/loop_closure.h); each accepted closure
 //      re-optimises the graph (Levenberg-Marquardt, CHOLMOD), never in the background.
+// At the end of a log (Finish): the open local map is finished like the others, its loop
+// candidates are tried, and the graph is optimised once more. Without it a route that ends
+// where it began is never closed: the map holding its end is never finished.
 #pragma once
 
 #include <cstdint>
@@ -176,6 +179,13 @@ class Slam2d {
   // One horizontal laser scan with its mount. Times must not decrease.
   Slam2dUpdate AddScan(TimeUs time_us, const LaserScan& scan, const MountPose& T_base_sensor);
 
+  // The end of the log: finishes the open local map (thinned like any other), matches its loop
+  // candidates (step 5) and optimises the graph once more. Trajectory() then moves the last
+  // map's scans with their optimised anchor, like every other map's. Returns the loop edges
+  // accepted. AddScan after Finish is a checked error; a second Finish does nothing.
+  std::int64_t Finish();
+  bool finished() const { return finished_; }
+
   // The latest pose T_map_base (identity before the first scan).
   Pose2 T_map_base() const;
 
@@ -235,6 +245,7 @@ class Slam2d {
   std::vector<ScanRecord> scans_;
   std::vector<LoopClosureEvent> loop_events_;
   Slam2dStats stats_;
+  bool finished_ = false;  // Finish was called
   // Calibration (odometry_calibration): squared normalised disagreements of odometry with
   // the scan's own answer, per axis group, over the last calibration_scans usable scans
   // (ring buffers, oldest overwritten).

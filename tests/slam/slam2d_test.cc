@@ -39,8 +39,9 @@ World RingWorld() {
   return world;
 }
 
-// The true path in 0.1 m steps: around the ring (straights and 1 m radius turns), then 8 m on.
-std::vector<Pose2> TruePath() {
+// The true path in 0.1 m steps: around the ring (straights and 1 m radius turns), then
+// after_m on (8 m by default).
+std::vector<Pose2> TruePath(double after_m = 8.0) {
   std::vector<Pose2> path{{-7.5, -5.0, 0.0}};
   auto straight = [&](double length_m) {
     for (int i = 0; i < static_cast<int>(std::lround(length_m / 0.1)); ++i) path.push_back(path.back() * Pose2{0.1, 0.0, 0.0});
@@ -55,7 +56,7 @@ std::vector<Pose2> TruePath() {
     straight(length_m);
     turn_left();
   }
-  straight(8.0);
+  straight(after_m);
   return path;
 }
 
@@ -74,14 +75,22 @@ struct Run {
 
 // heading_noise_rad: odometry's heading also errs by up to this much per step (a
 // deterministic hash in [-1, 1) times it), on top of the drift.
+// Feeds `path` to `slam` as scans and drifting odometry (below).
+void DrivePath(const std::vector<Pose2>& path, double heading_noise_rad, Slam2d* slam_out);
+
 Run RunRing(bool use_odometry, bool loop_closure, double heading_noise_rad = 0.0, bool calibration = false) {
-  const World world = RingWorld();
-  const std::vector<Pose2> path = TruePath();
   Slam2dParams params;
   params.use_odometry = use_odometry;
   params.loop_closure.enabled = loop_closure;
   params.odometry_calibration = calibration;
   Slam2d slam(params);
+  DrivePath(TruePath(), heading_noise_rad, &slam);
+  return {slam.Trajectory(), slam.stats(), static_cast<std::int64_t>(slam.graph().vertices.size())};
+}
+
+void DrivePath(const std::vector<Pose2>& path, double heading_noise_rad, Slam2d* slam_out) {
+  Slam2d& slam = *slam_out;
+  const World world = RingWorld();
   Pose2 odometry;  // drifting: 3 % long, 0.03 rad/m of extra turn
   for (std::size_t i = 0; i < path.size(); ++i) {
     const TimeUs time_us = 1'000'000 + static_cast<TimeUs>(i) * 200'000;  // 5 Hz, 0.5 m/s
@@ -95,7 +104,6 @@ Run RunRing(bool use_odometry, bool loop_closure, double heading_noise_rad = 0.0
     for (std::size_t b = 0; b < scan.ranges_m.size(); ++b) scan.ranges_m[b] += Noise(static_cast<int>(i), static_cast<int>(b));
     slam.AddScan(time_us, scan, MountPose{});
   }
-  return {slam.Trajectory(), slam.stats(), static_cast<std::int64_t>(slam.graph().vertices.size())};
 }
 
 struct Errors {
@@ -105,8 +113,7 @@ struct Errors {
 };
 
 // Against the truth expressed in the frame of the first pose (the map frame).
-Errors ErrorsOf(const std::vector<StampedPose>& trajectory) {
-  const std::vector<Pose2> path = TruePath();
+Errors ErrorsOf(const std::vector<StampedPose>& trajectory, const std::vector<Pose2>& path = TruePath()) {
   REQUIRE(trajectory.size() == path.size());
   Errors errors;
   for (std::size_t i = 0; i < path.size(); ++i) {
@@ -182,6 +189,42 @@ TEST_CASE("slam2d: loop closure on the return to the start lowers the error") {
   CHECK(closed_errors.position_m_final < 0.1);
 }
 
+TEST_CASE("slam2d: Finish closes a loop that only the open last local map can see") {
+  // Once round the ring and 3 m on: the last local map (anchored ~0.7 m past the start, ~2.3 m
+  // long) is still open at the end, and with a 3 m candidate radius no finished map has a
+  // candidate (map 10's anchor is 3.9 m from the start). Only Finish matches it with map 0.
+  const std::vector<Pose2> path = TruePath(3.0);
+  Slam2dParams params;
+  params.loop_closure.search_radius_m = 3.0;
+  Slam2d open(params);
+  DrivePath(path, 0.0, &open);
+  Slam2d closed(params);
+  DrivePath(path, 0.0, &closed);
+  const std::vector<StampedPose> before = closed.Trajectory();
+  const std::int64_t accepted = closed.Finish();
+  const std::vector<StampedPose> after = closed.Trajectory();
+  CHECK(open.stats().loop_closures == 0);
+  CHECK(accepted >= 1);
+  CHECK(closed.stats().loop_closures == accepted);
+  CHECK(closed.loop_closure_events().front().old_map == 0);
+  CHECK(closed.loop_closure_events().front().new_map == closed.stats().local_maps - 1);
+  CHECK(closed.local_maps().back().finished);
+  // One pose per scan still, and the last map's scans moved with its optimised anchor.
+  REQUIRE(after.size() == path.size());
+  REQUIRE(before.size() == path.size());
+  CHECK(after.back().time_us == before.back().time_us);
+  const Errors open_errors = ErrorsOf(open.Trajectory(), path);
+  const Errors closed_errors = ErrorsOf(after, path);
+  INFO("final error without Finish " << open_errors.position_m_final << " m, with " << closed_errors.position_m_final
+                                     << " m; before Finish " << ErrorsOf(before, path).position_m_final << " m");
+  CHECK(ErrorsOf(before, path).position_m_final == open_errors.position_m_final);
+  CHECK(closed_errors.position_m_final < 0.5 * open_errors.position_m_final);
+  CHECK(closed_errors.position_m_max <= open_errors.position_m_max);
+  // A second Finish does nothing.
+  CHECK(closed.Finish() == 0);
+  CHECK(TumText(closed.Trajectory()) == TumText(after));
+}
+
 TEST_CASE("slam2d: two runs give the same bytes") {
   CHECK(TumText(RunRing(true, true).trajectory) == TumText(RunRing(true, true).trajectory));
 }
@@ -226,9 +269,10 @@ struct CorridorRun {
   Slam2dStats stats;
 };
 
-CorridorRun RunCorridor(double step_m, int steps, bool odometry_prior = true) {
+CorridorRun RunCorridor(double step_m, int steps, bool odometry_prior = true, double odometry_scale = 1.03,
+                        const Slam2dParams& base = Slam2dParams{}) {
   const World world = adit::testing::StraightCorridor();
-  Slam2dParams params;
+  Slam2dParams params = base;
   params.odometry_prior = odometry_prior;
   Slam2d slam(params);
   Pose2 truth{0.0, 0.3, 0.0};
@@ -238,7 +282,7 @@ CorridorRun RunCorridor(double step_m, int steps, bool odometry_prior = true) {
     const TimeUs time_us = 1'000'000 + static_cast<TimeUs>(i) * 100'000;  // 10 Hz
     if (i > 0) {
       truth = truth * Pose2{step_m, 0.0, 0.0};
-      odometry = odometry * Pose2{1.03 * step_m, 0.0, 0.0};
+      odometry = odometry * Pose2{odometry_scale * step_m, 0.0, 0.0};
     }
     slam.AddOdometry(time_us, Odometry{1, odometry.x_m, odometry.y_m, odometry.yaw_rad});
     LaserScan scan = CastScan(world, truth);
