@@ -4,6 +4,8 @@
 #include <cmath>
 #include <tuple>
 
+#include "slam/point_kdtree.h"
+
 namespace adit::slam {
 
 ScanMatchParams DefaultLoopMatcherParams() {
@@ -27,6 +29,10 @@ bool LoopClosureParams::IsValid(std::string* why) const {
   if (index_gap_min < 1) return fail("loop_closure.index_gap_min must be >= 1");
   if (candidates_max < 0 || candidates_max > 1000) return fail("loop_closure.candidates_max must be in 0..1000");
   if (!(inlier_fraction_min >= 0.0 && inlier_fraction_min <= 1.0)) return fail("loop_closure.inlier_fraction_min must be in [0, 1]");
+  if (!(overlap_distance_m > 0.0) || !(overlap_fraction_min >= 0.0) ||
+      !(overlap_inlier_fraction_min >= 0.0 && overlap_inlier_fraction_min <= 1.0)) {
+    return fail("loop_closure: overlap_distance_m > 0, overlap_fraction_min >= 0, overlap_inlier_fraction_min in [0, 1]");
+  }
   if (!(chi2_max > 0.0)) return fail("loop_closure.chi2_max must be > 0");
   if (!(sigma_m > 0.0) || !(sigma_rad > 0.0)) return fail("loop_closure sigmas must be > 0");
   if (neighbor_maps < 0 || neighbor_maps > 10) return fail("loop_closure.neighbor_maps must be in 0..10");
@@ -50,6 +56,37 @@ std::vector<LoopCandidate> FindLoopCandidates(const std::vector<Pose2>& T_map_an
   return candidates;
 }
 
+namespace {
+
+// Step 3's partial overlap: of the new map's points placed by T_old_new, those within
+// overlap_distance_m of a reference point (the overlap), and those of them within the
+// matcher's inlier distance. True if the overlap is large enough and fits well enough.
+bool OverlapFits(const PointCloud2& reference_old, const PointCloud2& new_points, const Pose2& T_old_new,
+                 const LoopClosureParams& params, LoopMatch* match) {
+  if (params.overlap_fraction_min > 1.0) return false;  // off
+  const PointKdTree tree(reference_old.points_m);
+  const double c = std::cos(T_old_new.yaw_rad);
+  const double s = std::sin(T_old_new.yaw_rad);
+  const double overlap2_m2 = params.overlap_distance_m * params.overlap_distance_m;
+  const double inlier2_m2 = params.matcher.inlier_distance_m * params.matcher.inlier_distance_m;
+  std::int64_t overlap = 0;
+  std::int64_t inliers = 0;
+  for (const Eigen::Vector2d& p : new_points.points_m) {
+    const Eigen::Vector2d q(c * p.x() - s * p.y() + T_old_new.x_m, s * p.x() + c * p.y() + T_old_new.y_m);
+    const PointNeighbor nn = tree.Nearest(q, overlap2_m2);
+    if (nn.index < 0) continue;
+    ++overlap;
+    if (nn.distance2_m2 <= inlier2_m2) ++inliers;
+  }
+  const std::int64_t n = static_cast<std::int64_t>(new_points.points_m.size());
+  match->overlap_fraction = n > 0 ? static_cast<double>(overlap) / static_cast<double>(n) : 0.0;
+  match->overlap_inlier_fraction = overlap > 0 ? static_cast<double>(inliers) / static_cast<double>(overlap) : 0.0;
+  return match->overlap_fraction >= params.overlap_fraction_min &&
+         match->overlap_inlier_fraction >= params.overlap_inlier_fraction_min;
+}
+
+}  // namespace
+
 LoopMatch MatchLocalMaps(const PointCloud2& reference_old, const LocalMap& new_map, const Pose2& T_old_new_guess,
                          const LoopClosureParams& params) {
   LoopMatch match;
@@ -58,7 +95,8 @@ LoopMatch MatchLocalMaps(const PointCloud2& reference_old, const LocalMap& new_m
   match.inlier_fraction = result.inlier_fraction;
   if (!result.ok()) {
     match.reason = "match failed: " + result.failure;
-  } else if (result.inlier_fraction < params.inlier_fraction_min) {
+  } else if (result.inlier_fraction < params.inlier_fraction_min &&
+             !OverlapFits(reference_old, new_map.cloud_anchor, result.T_ref_scan, params, &match)) {
     match.reason = "too few inliers";
   } else if (result.degenerate) {
     // A corridor seen from both visits fits anywhere along its axis: no loop constraint.

@@ -9,7 +9,13 @@
 //      pose, with a correlative search over a wide window first (drift since the
 //      last visit is larger than ICP's basin), then ICP (slam/scan_matcher.h).
 //   3. Inlier test: the match must be ok() and fit at least inlier_fraction_min of the
-//      newest map's points within the matcher's inlier distance.
+//      newest map's points within the matcher's inlier distance. Or, where the two visits
+//      overlap only in part (a route's end beside its start, a junction entered from another
+//      corridor): the points with a reference point within overlap_distance_m are the
+//      overlap; it must hold at least overlap_fraction_min of the map, and at least
+//      overlap_inlier_fraction_min of it must fit. Points the other visit never saw cannot
+//      fit at any alignment, so they are left out rather than counted against the match; a
+//      misaligned match has its overlap's points off the walls, and fails the stricter share.
 //   4. (In Slam2d) chi2 test: the edge is added, the graph re-optimised, and the edge kept
 //      only if its chi2 at the optimum is at most chi2_max; otherwise the graph is restored.
 #pragma once
@@ -37,6 +43,11 @@ struct LoopClosureParams {
   std::int64_t index_gap_min = 3;       // skip the last few maps: consecutive edges tie them
   std::int64_t candidates_max = 3;      // matches tried per new local map: bounds the cost
   double inlier_fraction_min = 0.6;     // step 3; a wrong corridor fits ~0.3-0.5
+  // Step 3's partial overlap (0 overlap_fraction_min > 1: off). On bruceton, the route's end
+  // against its start fitted 0.50 of the map, 0.93 of its overlap (0.54 of the map).
+  double overlap_distance_m = 0.5;
+  double overlap_fraction_min = 0.4;
+  double overlap_inlier_fraction_min = 0.85;
   double chi2_max = 16.27;              // step 4: chi2(3 dof) at 99.9 %
   double sigma_m = 0.05;                // loop edge: translation sigma per axis
   double sigma_rad = 0.01;              // loop edge: yaw sigma
@@ -50,6 +61,9 @@ struct LoopClosureParams {
     v.Field("index_gap_min", index_gap_min, "", "fewest local maps between the two of a candidate");
     v.Field("candidates_max", candidates_max, "", "candidates matched per new local map");
     v.Field("inlier_fraction_min", inlier_fraction_min, "", "fewest fitting points of an accepted match");
+    v.Field("overlap_distance_m", overlap_distance_m, "m", "a point this close to the reference is in the overlap");
+    v.Field("overlap_fraction_min", overlap_fraction_min, "", "smallest overlap (share of the map) judged on its own; > 1: off");
+    v.Field("overlap_inlier_fraction_min", overlap_inlier_fraction_min, "", "fewest fitting points of the overlap");
     v.Field("chi2_max", chi2_max, "", "largest chi2 of a loop edge at the re-optimised graph");
     v.Field("sigma_m", sigma_m, "m", "translation sigma of a loop edge");
     v.Field("sigma_rad", sigma_rad, "rad", "yaw sigma of a loop edge");
@@ -74,6 +88,8 @@ struct LoopMatch {
   std::string reason;       // why not accepted (empty when accepted)
   Pose2 T_old_new;          // the measured relative pose of the two anchors
   double inlier_fraction = 0.0;
+  double overlap_fraction = 0.0;          // share of the map in the overlap (when judged so)
+  double overlap_inlier_fraction = 0.0;   // share of the overlap that fits
 };
 
 // Steps 2-3. `reference_old` holds the candidate's (and its neighbours') points in the

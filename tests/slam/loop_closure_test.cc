@@ -2,7 +2,9 @@
 // the same place in a room-and-pillar world (irregular pillars, so one place is not like
 // another), built from exact ray-cast scans along two different paths, matched from a guess
 // several metres off. The second visit's guess error in the simulator's bruceton log was
-// 3.4-5.4 m (docs/notes-sim-slam.md); the loop matcher must find such a revisit.
+// 3.4-5.4 m (docs/notes-sim-slam.md); the loop matcher must find such a revisit. A revisit
+// that overlaps the old visit only in part (its reference cropped) is accepted on the fit of
+// its overlap, and a misaligned one is not.
 #include "slam/loop_closure.h"
 
 #include <cmath>
@@ -88,6 +90,59 @@ TEST_CASE("loop closure: a different place is rejected, however wide the window"
   const LoopClosureParams params;
   const LoopMatch match = MatchLocalMaps(old_map.cloud_anchor, new_map, Between(Pose2{-12.0, 0.2, 0.0}, Pose2{-11.0, -0.6, 0.15}), params);
   CHECK_FALSE(match.accepted);
+}
+
+// The old visit saw only the room's part west of world x = crop_x_m (its points elsewhere are
+// dropped): the new map's points east of it cannot fit at any alignment.
+LocalMap CropWest(const LocalMap& map, const Pose2& T_world_anchor, double crop_x_m) {
+  LocalMap cropped = map;
+  cropped.cloud_anchor.points_m.clear();
+  for (const Eigen::Vector2d& p : map.cloud_anchor.points_m) {
+    const double x_world = T_world_anchor.x_m + std::cos(T_world_anchor.yaw_rad) * p.x() - std::sin(T_world_anchor.yaw_rad) * p.y();
+    if (x_world < crop_x_m) cropped.cloud_anchor.points_m.push_back(p);
+  }
+  return cropped;
+}
+
+TEST_CASE("loop closure: a revisit overlapping the old visit in part is accepted on its overlap") {
+  const Revisit r = MakeRevisit();
+  const LocalMap old_part = CropWest(r.old_map, Pose2{-12.0, 0.2, 0.0}, -2.0);
+  const Pose2 guess = r.T_old_new * Pose2{1.0, -0.8, 0.03};
+  LoopClosureParams whole;
+  whole.overlap_fraction_min = 2.0;  // the whole-map test only
+  const LoopMatch before = MatchLocalMaps(old_part.cloud_anchor, r.new_map, guess, whole);
+  const LoopMatch match = MatchLocalMaps(old_part.cloud_anchor, r.new_map, guess, LoopClosureParams{});
+  INFO("whole map: " << before.reason << ", inliers " << before.inlier_fraction << "; overlap: " << match.reason
+                     << ", overlap " << match.overlap_fraction << ", its inliers " << match.overlap_inlier_fraction);
+  // The whole map's fraction is below the 0.6 gate: without the overlap test it is rejected.
+  CHECK(before.inlier_fraction < 0.6);
+  CHECK_FALSE(before.accepted);
+  CHECK(match.accepted);
+  CHECK(match.overlap_fraction >= 0.4);
+  CHECK(match.overlap_inlier_fraction >= 0.85);
+  CHECK(Distance(match.T_old_new, r.T_old_new) < 0.03);
+  CHECK(std::abs(WrapAngle(match.T_old_new.yaw_rad - r.T_old_new.yaw_rad)) < 0.005);
+}
+
+TEST_CASE("loop closure: a misaligned partial match fails the overlap test") {
+  // The same partial revisit, but ICP left in a wrong minimum (a 0.2 m search window from
+  // guesses 1.2-1.4 m off): 0.32-0.34 of the map fits, and the overlap's points sit off the
+  // walls. Measured: 0.42-1.12 m off the truth, the overlap's share fitting 0.61, 0.82 and 0.82
+  // (a thin margin to the 0.85 gate in the last two).
+  const Revisit r = MakeRevisit();
+  const LocalMap old_part = CropWest(r.old_map, Pose2{-12.0, 0.2, 0.0}, -2.0);
+  LoopClosureParams params;
+  params.matcher.correlative.window_xy_m = 0.2;
+  params.matcher.correlative.window_yaw_rad = 0.05;
+  for (const Pose2& error : {Pose2{-1.0, -0.7, 0.0}, Pose2{-1.0, 0.5, 0.0}, Pose2{-1.0, 1.0, 0.0}}) {
+    const LoopMatch match = MatchLocalMaps(old_part.cloud_anchor, r.new_map, r.T_old_new * error, params);
+    INFO("error " << error.x_m << " " << error.y_m << ": " << match.reason << ", " << Distance(match.T_old_new, r.T_old_new)
+                  << " m off, inliers " << match.inlier_fraction << ", overlap " << match.overlap_fraction
+                  << ", its inliers " << match.overlap_inlier_fraction);
+    CHECK(Distance(match.T_old_new, r.T_old_new) > 0.3);  // the setup: a wrong minimum...
+    CHECK(match.overlap_fraction > 0.0);                  // ...that reached the overlap test
+    CHECK_FALSE(match.accepted);
+  }
 }
 
 }  // namespace
