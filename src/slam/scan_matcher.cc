@@ -32,6 +32,7 @@ struct ScanReferenceModel {
   std::int64_t normal_neighbors = 0;
   double normal_radius_m = 0.0;
   double line_ratio_max = 0.0;
+  double line_noise_m = 0.0;
 };
 
 namespace {
@@ -70,7 +71,9 @@ Eigen::Vector2d LineNormal(const ReferenceModel& model, int index, const ScanMat
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eigen;
   eigen.computeDirect(scatter);
-  const Eigen::Vector2d lambda = eigen.eigenvalues();  // ascending
+  // The scatter's share due to range noise (count * sigma^2 per axis) is taken out first.
+  const double noise_m2 = static_cast<double>(count) * p.line_noise_m * p.line_noise_m;
+  const Eigen::Vector2d lambda = (eigen.eigenvalues().array() - noise_m2).max(0.0).matrix();  // ascending
   if (!(lambda(1) > 0.0) || lambda(0) > p.line_ratio_max * lambda(1)) {
     return Eigen::Vector2d::Zero();  // a corner or a blob: point-to-point is safer
   }
@@ -417,6 +420,7 @@ bool ScanMatchParams::IsValid(std::string* why) const {
     return fail("normal_neighbors must be in [3, 16]");
   if (!(normal_radius_m > 0.0)) return fail("normal_radius_m must be > 0");
   if (!(line_ratio_max >= 0.0 && line_ratio_max < 1.0)) return fail("line_ratio_max must be in [0, 1)");
+  if (!(line_noise_m >= 0.0)) return fail("line_noise_m must be >= 0");
   if (!(convergence_m > 0.0)) return fail("convergence_m must be > 0");
   if (!(inlier_distance_m > 0.0)) return fail("inlier_distance_m must be > 0");
   if (!(inlier_fraction_min >= 0.0 && inlier_fraction_min <= 1.0))
@@ -439,6 +443,7 @@ ScanReference::ScanReference(const PointCloud2& reference, const ScanMatchParams
   model_->normal_neighbors = params.normal_neighbors;
   model_->normal_radius_m = params.normal_radius_m;
   model_->line_ratio_max = params.line_ratio_max;
+  model_->line_noise_m = params.line_noise_m;
   ComputeNormals(params, model_.get());
 }
 
@@ -464,7 +469,7 @@ ScanMatchResult MatchScansWithPrior(const ScanReference& reference, const PointC
   ADIT_CHECK(params.IsValid(nullptr));
   const ReferenceModel& model = reference.model();
   ADIT_CHECK(model.normal_neighbors == params.normal_neighbors && model.normal_radius_m == params.normal_radius_m &&
-             model.line_ratio_max == params.line_ratio_max);
+             model.line_ratio_max == params.line_ratio_max && model.line_noise_m == params.line_noise_m);
   const Pose2& guess = T_ref_scan_guess;
   if (!std::isfinite(guess.x_m) || !std::isfinite(guess.y_m) || !std::isfinite(guess.yaw_rad)) {
     return Failure(guess, "the guess is not finite");

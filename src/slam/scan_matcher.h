@@ -49,6 +49,14 @@ struct ScanMatchParams {
   std::int64_t normal_neighbors = 5;     // points fitting each reference line
   double normal_radius_m = 2.0;          // far beams on one wall are sparse, still one line
   double line_ratio_max = 0.05;          // scatter ratio (minor/major) still called a line
+  // Range noise taken out of the scatter (count * line_noise_m^2 per axis) before the line
+  // test (0: off). A wall's neighbours spanning a few centimetres (near the laser, or the
+  // stacked key scans' dense points) scatter across it by the noise alone and fail the ratio
+  // test; matched point-to-point they pull the scan towards the reference's own samples, i.e.
+  // towards the older key scan's pose, and the steps come out short. Off by default: 0.005 in
+  // Slam2d's front end took bruceton's laser-only-drift scale from 1.7 % short to 0.05 %, but
+  // fr079 went 0.070 -> 0.079-0.096 m (docs/notes-sim-slam.md, session 9).
+  double line_noise_m = 0.0;
   double convergence_m = 1e-5;           // scaled step norm that counts as converged
   double inlier_distance_m = 0.1;        // a scan point this close to the reference fits
   double inlier_fraction_min = 0.3;      // fewer fitting points: the match is a failure
@@ -159,6 +167,7 @@ void ScanMatchParams::VisitFields(V& v) {
   v.Field("normal_neighbors", normal_neighbors, "", "reference points fitting each line");
   v.Field("normal_radius_m", normal_radius_m, "m", "radius of the line-fitting neighbourhood");
   v.Field("line_ratio_max", line_ratio_max, "", "minor/major scatter still called a line");
+  v.Field("line_noise_m", line_noise_m, "m", "range noise removed from the scatter before the line test; 0 = off");
   v.Field("convergence_m", convergence_m, "m", "scaled ICP step that counts as converged");
   v.Field("inlier_distance_m", inlier_distance_m, "m", "distance at which a scan point fits");
   v.Field("inlier_fraction_min", inlier_fraction_min, "", "fewest fitting points, as a fraction");

@@ -199,7 +199,7 @@ TEST_CASE("Parameters: defaults valid, every field described, bad values named")
   std::string why;
   REQUIRE(params.IsValid(&why));
   const ParamGroup tree = DescribeParams(params, "scan_matcher");
-  CHECK(tree.fields.size() == 21);
+  CHECK(tree.fields.size() == 22);  // 22 with line_noise_m (session 9)
   REQUIRE(tree.groups.size() == 1);
   CHECK(tree.groups[0].fields.size() == 7);
   params.points_min = 2;
@@ -209,6 +209,10 @@ TEST_CASE("Parameters: defaults valid, every field described, bad values named")
   params.dither_step_m = -1e-3;
   CHECK_FALSE(params.IsValid(&why));
   CHECK(why.find("dither_step_m") == 0);
+  params = ScanMatchParams{};
+  params.line_noise_m = -0.01;
+  CHECK_FALSE(params.IsValid(&why));
+  CHECK(why.find("line_noise_m") == 0);
   params = ScanMatchParams{};
   params.correlative.yaw_step_rad = 0.0;
   CHECK_FALSE(params.IsValid(&why));
