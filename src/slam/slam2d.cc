@@ -4,6 +4,8 @@
 #include <cmath>
 #include <utility>
 
+#include <Eigen/Dense>
+
 #include "base/check.h"
 
 namespace adit::slam {
@@ -62,6 +64,11 @@ bool Slam2dParams::IsValid(std::string* why) const {
       !(calibrated_sigma_rad_per_m >= 0.0) || !(calibration_scale_min > 0.0) ||
       !(calibration_scale_max >= calibration_scale_min) || !(calibration_step_m_min > 0.0)) {
     return fail("slam2d calibration: eigen_min >= 0, inliers_min in [0, 1], sigma per m >= 0, 0 < scale_min <= scale_max, step_m_min > 0");
+  }
+  if (odometry_edge_links_min < 1 || odometry_edge_window < odometry_edge_links_min || odometry_edge_window > 100000 ||
+      !(odometry_edge_length_m_min > 0.0) || !(odometry_edge_sigma_m > 0.0) || !(odometry_edge_sigma_rad > 0.0) ||
+      !(odometry_edge_scale > 0.0) || !(odometry_edge_loose_sigma_m > 0.0)) {
+    return fail("slam2d odometry edges: 1 <= links_min <= window <= 100000, length_m_min, sigmas and scale > 0");
   }
   if (!matcher.IsValid(why)) return false;
   if (!loop_closure.IsValid(why)) return false;
@@ -257,6 +264,7 @@ void Slam2d::RebuildReference() {
 }
 
 void Slam2d::StartLocalMap(TimeUs time_us, const Pose2& T_front_base) {
+  odom_at_anchor_.push_back(odom_latest_);
   LocalMap map;
   map.index = static_cast<std::int64_t>(maps_.size());
   map.start_time_us = time_us;
@@ -268,8 +276,10 @@ void Slam2d::StartLocalMap(TimeUs time_us, const Pose2& T_front_base) {
   } else {
     FinishLocalMap(&maps_.back());
     GraphEdge edge = ConsecutiveEdge(maps_.back(), map);
-    vertex.T_world_vertex = ToGraph(AnchorPose(maps_.back().index) * FromGraph(edge.T_a_b));
     graph_.edges.push_back(edge);
+    // The scan chain's increment, or its fusion with odometry's edge when there is one.
+    const Pose2 increment = AddOdometryEdge(edge, maps_.back().distance_m);
+    vertex.T_world_vertex = ToGraph(AnchorPose(maps_.back().index) * increment);
   }
   graph_.vertices.push_back(vertex);
   maps_.push_back(std::move(map));
@@ -295,6 +305,83 @@ GraphEdge Slam2d::ConsecutiveEdge(const LocalMap& from, const LocalMap& to) cons
 }
 
 Pose2 Slam2d::AnchorPose(std::int64_t map) const { return FromGraph(graph_.vertices[map].T_world_vertex); }
+
+namespace {
+// The relative pose b of two edges (0 -> b) measuring the same thing: the minimum of
+// sum e^T Omega e with vertex 0 at the origin (Gauss-Newton from the first edge's
+// measurement; the two agree to a few degrees, so a few steps converge).
+Pose2 FuseParallelEdges(const GraphEdge& first, const GraphEdge& second) {
+  const GraphPose origin;
+  GraphPose x = first.T_a_b;
+  for (int iteration = 0; iteration < 10; ++iteration) {
+    Matrix3 H = Matrix3::Zero();
+    Vector3 g = Vector3::Zero();
+    for (const GraphEdge* edge : {&first, &second}) {
+      EdgeJacobians jacobians;
+      const Vector3 e = EdgeResidual(origin, x, *edge, &jacobians);
+      H += jacobians.J_residual_pose_b.transpose() * edge->information * jacobians.J_residual_pose_b;
+      g += jacobians.J_residual_pose_b.transpose() * edge->information * e;
+    }
+    const Vector3 h = -H.ldlt().solve(g);
+    x.x_m += h(0);
+    x.y_m += h(1);
+    x.yaw_rad = WrapAngle(x.yaw_rad + h(2));
+    if (h.norm() < 1e-12) break;
+  }
+  return FromGraph(x);
+}
+}  // namespace
+
+Pose2 Slam2d::AddOdometryEdge(const GraphEdge& scan_edge, double length_m) {
+  const Pose2 scan_increment = FromGraph(scan_edge.T_a_b);
+  const std::optional<Pose2>& odom_from = odom_at_anchor_[static_cast<std::size_t>(scan_edge.from)];
+  if (!params_.odometry_edges || !odom_from || !odom_latest_) return scan_increment;
+  // The link's disagreement, per metre of path (an unbiased random walk's variance grows
+  // with the path; a link turning on the spot counts as length_m_min).
+  const Pose2 odometry_increment = Between(*odom_from, *odom_latest_);
+  const double length = std::max(length_m, params_.odometry_edge_length_m_min);
+  const Pose2 d = Between(odometry_increment, scan_increment);
+  const double heading_q = d.yaw_rad * d.yaw_rad / length;
+  const double translation_q = (d.x_m * d.x_m + d.y_m * d.y_m) / length;
+  const std::size_t window = static_cast<std::size_t>(params_.odometry_edge_window);
+  if (link_heading_q_.size() < window) {
+    link_heading_q_.push_back(heading_q);
+    link_translation_q_.push_back(translation_q);
+  } else {
+    link_heading_q_[link_next_] = heading_q;
+    link_translation_q_[link_next_] = translation_q;
+  }
+  link_next_ = (link_next_ + 1) % window;
+  if (static_cast<std::int64_t>(link_heading_q_.size()) < params_.odometry_edge_links_min) return scan_increment;
+  // Median, not mean: a slip, a wrong match or a fallback stretch must not decide. For a
+  // Gaussian the median of z^2 is 0.455 (1 dof) and 1.386 (2 dof) times sigma^2.
+  const double heading_q_sigma = Median(link_heading_q_) / 0.4549;
+  const double translation_q_sigma = Median(link_translation_q_) / 1.3863;
+  stats_.odometry_edge_sigma_rad_per_sqrt_m = std::sqrt(heading_q_sigma);
+  stats_.odometry_edge_sigma_m_per_sqrt_m = std::sqrt(translation_q_sigma);
+  // The disagreement's variance holds both sides': odometry's is what is left after the
+  // chain edge's own (as the graph already assumes it), but never below scale^2 of the whole
+  // (odometry is not taken as more than 1/scale better than the disagreement shows).
+  // Poor odometry (disagreement >> the chain's sigma) keeps about the whole; odometry that
+  // agrees with the chain within the chain's sigma (fr-clinic) gets the floor.
+  const double scale2 = params_.odometry_edge_scale * params_.odometry_edge_scale;
+  const double chain_variance_rad2 = 1.0 / scan_edge.information(2, 2);
+  const double disagreement_rad2 = heading_q_sigma * length;
+  const double sigma_rad = std::sqrt(params_.odometry_edge_sigma_rad * params_.odometry_edge_sigma_rad +
+                                     std::max(disagreement_rad2 - chain_variance_rad2, scale2 * disagreement_rad2));
+  const double sigma_m = params_.odometry_edge_translation
+                             ? std::sqrt(params_.odometry_edge_sigma_m * params_.odometry_edge_sigma_m +
+                                         scale2 * translation_q_sigma * length)
+                             : params_.odometry_edge_loose_sigma_m;
+  GraphEdge edge;
+  edge.from = scan_edge.from;
+  edge.to = scan_edge.to;
+  edge.T_a_b = ToGraph(odometry_increment);
+  edge.information = DiagonalInformation(sigma_m, sigma_rad);
+  graph_.edges.push_back(edge);
+  ++stats_.odometry_edges;
+  return FuseParallelEdges(scan_edge, edge);
+}
 
 std::int64_t Slam2d::CloseLoops(TimeUs time_us, std::int64_t new_map, bool* optimized) {
   std::vector<Pose2> anchors;

@@ -89,6 +89,32 @@ struct Slam2dParams {
   // taken out of the guess: a bias is not noise, and a firm prior would pass it on.
   bool calibrate_heading_bias = true;
   double calibration_step_m_min = 0.02;      // a moving scan, for the bias per metre
+  // Odometry as its own consecutive edge between local maps (docs/slam2d.md, "Odometry
+  // edges"), alongside the scan chain's: its measurement is odometry's increment between the
+  // two anchor scans, its covariance the log's own, estimated online as the robust spread
+  // of odometry's disagreement with the scan chain over the links so far (per metre of
+  // path: sigma^2 = q L). The disagreement holds both sides' errors, so it bounds odometry's
+  // from above: good odometry (fr-clinic: ~1 mrad/m) holds the heading the scan chain lets
+  // drift, poor odometry (Intel, fr079) is weak. The new vertex starts at the fusion of the
+  // two edges (the optimum of the chain), so the graph follows it without an optimisation.
+  bool odometry_edges = true;
+  std::int64_t odometry_edge_links_min = 5;   // measured links before odometry edges are added
+  std::int64_t odometry_edge_window = 50;     // newest links in the spread estimate
+  double odometry_edge_length_m_min = 1.0;    // path length floor of the per-metre normalisation
+  double odometry_edge_sigma_m = 0.01;        // constant part (per axis), added in quadrature
+  double odometry_edge_sigma_rad = 0.002;     // constant part, added in quadrature
+  // Below 1: the disagreement holds the scan chain's error too, so odometry's own is
+  // smaller; 0.35 gives it ~1/8 of the disagreement's variance. Measured (one run each,
+  // docs/notes-slam-accuracy.md, session 9): fr-clinic 1.53 / 0.77 / 0.67 / 0.64 m at
+  // 1 / 0.5 / 0.35 / 0.25, the other three logs within 2 % of no odometry edges at 0.35.
+  double odometry_edge_scale = 0.35;          // sigma multiple of the measured spread
+  // Heading only by default: odometry's translation error between two anchors is mostly its
+  // heading error carried along the path (lateral, correlated with the heading), which a
+  // diagonal covariance cannot say; on the synthetic ring with a 0.03 rad/m heading bias the
+  // translation part moved the trajectory 5 -> 26 cm. Off, the edge's translation sigma is
+  // odometry_edge_loose_sigma_m.
+  bool odometry_edge_translation = false;
+  double odometry_edge_loose_sigma_m = 1000.0;
   ScanMatchParams matcher;                 // scan-to-recent-scans matching
   LoopClosureParams loop_closure;
   OptimizerParams optimizer;
@@ -124,6 +150,15 @@ struct Slam2dParams {
     v.Field("calibration_scale_max", calibration_scale_max, "", "largest multiple of the firm odometry sigmas");
     v.Field("calibrate_heading_bias", calibrate_heading_bias, "", "estimate odometry's heading bias per metre and remove it");
     v.Field("calibration_step_m_min", calibration_step_m_min, "m", "shortest step used for the heading bias");
+    v.Field("odometry_edges", odometry_edges, "", "odometry's increment as a second consecutive edge between local maps");
+    v.Field("odometry_edge_links_min", odometry_edge_links_min, "", "links measured before odometry edges are added");
+    v.Field("odometry_edge_window", odometry_edge_window, "", "newest links in odometry's spread estimate");
+    v.Field("odometry_edge_length_m_min", odometry_edge_length_m_min, "m", "path length floor of the per-metre spread");
+    v.Field("odometry_edge_sigma_m", odometry_edge_sigma_m, "m", "odometry edge translation sigma, constant part");
+    v.Field("odometry_edge_sigma_rad", odometry_edge_sigma_rad, "rad", "odometry edge yaw sigma, constant part");
+    v.Field("odometry_edge_scale", odometry_edge_scale, "", "odometry edge sigma multiple of the measured spread");
+    v.Field("odometry_edge_translation", odometry_edge_translation, "", "odometry edges constrain translation too (else heading only)");
+    v.Field("odometry_edge_loose_sigma_m", odometry_edge_loose_sigma_m, "m", "translation sigma of a heading-only odometry edge");
     v.Group("matcher", matcher, "scan-to-recent-scans matcher (slam/scan_matcher.h)");
     v.Group("loop_closure", loop_closure, "loop closure between local maps (slam/loop_closure.h)");
     v.Group("optimizer", optimizer, "pose graph optimiser (slam/pose_graph_optimizer.h)");
@@ -164,6 +199,9 @@ struct Slam2dStats {
   double heading_scale = 0.0;      // latest calibrated heading sigma multiple (0: not yet)
   double heading_bias_rad_per_m = 0.0;  // latest odometry heading bias (subtracted from the guess)
   double translation_scale = 0.0;  // latest calibrated translation sigma multiple
+  std::int64_t odometry_edges = 0;           // odometry edges in the graph
+  double odometry_edge_sigma_rad_per_sqrt_m = 0.0;  // latest heading spread (sqrt q)
+  double odometry_edge_sigma_m_per_sqrt_m = 0.0;    // latest translation spread per axis
 };
 
 class Slam2d {
@@ -216,6 +254,7 @@ class Slam2d {
   bool TryLoopEdge(const GraphEdge& edge, LoopClosureEvent* event);
   GraphEdge ConsecutiveEdge(const LocalMap& from, const LocalMap& to) const;
   Pose2 AnchorPose(std::int64_t map) const;
+  Pose2 AddOdometryEdge(const GraphEdge& scan_edge, double length_m);
 
   Slam2dParams params_;
   // Odometry: the latest reading, and the one in force at the previous scan.
@@ -243,6 +282,12 @@ class Slam2d {
   std::vector<double> heading_bias_rad_per_m_;  // disagreement per metre of moving scans
   std::size_t bias_next_ = 0;
   std::size_t calibration_next_ = 0;
+  // Odometry edges: odometry at each local map's anchor scan (by map index; nullopt when
+  // none yet), and the links' squared disagreements per metre (ring buffers).
+  std::vector<std::optional<Pose2>> odom_at_anchor_;
+  std::vector<double> link_heading_q_;
+  std::vector<double> link_translation_q_;
+  std::size_t link_next_ = 0;
 };
 
 }  // namespace adit::slam
