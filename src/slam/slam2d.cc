@@ -113,6 +113,12 @@ Matrix3 Slam2d::OdometryInformation(const Pose2& increment) const {
                                FirmSigmaRad(increment) * stats_.heading_scale);
   }
   const double sigma_m = params_.odometry_sigma_m + params_.odometry_sigma_m_per_m * length_m;
+  if (params_.odometry_prior_from_links && odometry_heading_variance_per_m_ > 0.0) {
+    const double sigma_rad = std::sqrt(params_.odometry_sigma_rad * params_.odometry_sigma_rad +
+                                       odometry_heading_variance_per_m_ * length_m) +
+                             params_.odometry_sigma_rad_per_rad * std::abs(increment.yaw_rad);
+    return DiagonalInformation(sigma_m, sigma_rad);
+  }
   const double sigma_rad = params_.odometry_sigma_rad + params_.odometry_sigma_rad_per_m * length_m +
                            params_.odometry_sigma_rad_per_rad * std::abs(increment.yaw_rad);
   return DiagonalInformation(sigma_m, sigma_rad);
@@ -369,6 +375,7 @@ Pose2 Slam2d::AddOdometryEdge(const GraphEdge& scan_edge, double length_m) {
   const double disagreement_rad2 = heading_q_sigma * length;
   const double sigma_rad = std::sqrt(params_.odometry_edge_sigma_rad * params_.odometry_edge_sigma_rad +
                                      std::max(disagreement_rad2 - chain_variance_rad2, scale2 * disagreement_rad2));
+  odometry_heading_variance_per_m_ = std::max(disagreement_rad2 - chain_variance_rad2, scale2 * disagreement_rad2) / length;
   const double sigma_m = params_.odometry_edge_translation
                              ? std::sqrt(params_.odometry_edge_sigma_m * params_.odometry_edge_sigma_m +
                                          scale2 * translation_q_sigma * length)

@@ -114,6 +114,10 @@ struct Slam2dParams {
   // translation part moved the trajectory 5 -> 26 cm. Off, the edge's translation sigma is
   // odometry_edge_loose_sigma_m.
   bool odometry_edge_translation = false;
+  // Experiment (session 9, off): the front end's heading prior per scan from the same
+  // measured spread (per-metre variance after the chain's share, floored as above) instead of
+  // odometry_sigma_rad_per_m, once the odometry edges have their links.
+  bool odometry_prior_from_links = false;
   double odometry_edge_loose_sigma_m = 1000.0;
   ScanMatchParams matcher;                 // scan-to-recent-scans matching
   LoopClosureParams loop_closure;
@@ -158,6 +162,7 @@ struct Slam2dParams {
     v.Field("odometry_edge_sigma_rad", odometry_edge_sigma_rad, "rad", "odometry edge yaw sigma, constant part");
     v.Field("odometry_edge_scale", odometry_edge_scale, "", "odometry edge sigma multiple of the measured spread");
     v.Field("odometry_edge_translation", odometry_edge_translation, "", "odometry edges constrain translation too (else heading only)");
+    v.Field("odometry_prior_from_links", odometry_prior_from_links, "", "front-end heading prior from the odometry edges' measured spread");
     v.Field("odometry_edge_loose_sigma_m", odometry_edge_loose_sigma_m, "m", "translation sigma of a heading-only odometry edge");
     v.Group("matcher", matcher, "scan-to-recent-scans matcher (slam/scan_matcher.h)");
     v.Group("loop_closure", loop_closure, "loop closure between local maps (slam/loop_closure.h)");
@@ -288,6 +293,7 @@ class Slam2d {
   std::vector<double> link_heading_q_;
   std::vector<double> link_translation_q_;
   std::size_t link_next_ = 0;
+  double odometry_heading_variance_per_m_ = 0.0;  // odometry's share per metre (0: not yet)
 };
 
 }  // namespace adit::slam
