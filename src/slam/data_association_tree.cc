@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <queue>
@@ -113,6 +114,14 @@ bool DataAssociationParams::IsValid(std::string* why) const {
   if (lm_iterations_max < 0) return fail("lm_iterations_max must be >= 0");
   if (!(lazy_solve_chi2 >= 0.0) || !std::isfinite(lazy_solve_chi2)) return fail("lazy_solve_chi2 must be finite and >= 0");
   if (!(gate_scale >= 0.0 && gate_scale <= 1.0)) return fail("gate_scale must be in [0, 1]");
+  if (!(revision_chi2 >= 0.0) || !std::isfinite(revision_chi2)) return fail("revision_chi2 must be finite and >= 0");
+  if (revision_cluster_vertices < 0) return fail("revision_cluster_vertices must be >= 0");
+  if (!(information_scale_max >= 1.0) || !std::isfinite(information_scale_max)) return fail("information_scale_max must be finite and >= 1");
+  if (calibration_redundancy_min < 0) return fail("calibration_redundancy_min must be >= 0");
+  if (!(readmit_margin >= 0.0) || !std::isfinite(readmit_margin)) return fail("readmit_margin must be finite and >= 0");
+  if (!(revision_fraction >= 0.0) || !std::isfinite(revision_fraction)) return fail("revision_fraction must be finite and >= 0");
+  if (revision_solves_per_decision < 0) return fail("revision_solves_per_decision must be >= 0");
+  if (revision_iterations < 1) return fail("revision_iterations must be >= 1");
   std::string optimizer_why;
   if (!optimizer.IsValid(&optimizer_why)) {
     if (why != nullptr) *why = "optimizer: " + optimizer_why;
@@ -218,9 +227,14 @@ PoseGraph DataAssociationTree::GraphOf(std::int64_t chain, std::int64_t active,
 // damped: an impossible child, not a crash) and leaves the poses in `poses`.
 double DataAssociationTree::Solve(std::int64_t chain, const AssociationAlternative* extra,
                                   std::vector<GraphPose>* poses) {
+  return Solve(chain, extra, poses, params_.optimizer);
+}
+
+double DataAssociationTree::Solve(std::int64_t chain, const AssociationAlternative* extra,
+                                  std::vector<GraphPose>* poses, const OptimizerParams& optimizer) {
   PoseGraph graph = GraphOf(chain, static_cast<std::int64_t>(poses->size()), *poses);
   if (extra != nullptr) graph.edges.insert(graph.edges.end(), extra->edges.begin(), extra->edges.end());
-  Outcome<OptimizeResult> solved = OptimizePoseGraph(graph, params_.optimizer);
+  Outcome<OptimizeResult> solved = OptimizePoseGraph(graph, optimizer);
   ++stats_.solves;
   if (!solved.ok()) return std::numeric_limits<double>::infinity();
   stats_.lm_iterations += solved.value().iterations;
@@ -246,15 +260,16 @@ std::vector<std::int64_t> DataAssociationTree::EvaluateChildren(std::int64_t par
   PoseGraph at_start;      // only the vertices, for EdgeChi2
   for (std::int64_t v = 0; v < active; ++v) at_start.vertices.push_back(GraphVertex{v, start[v]});
   const double parent_l = nodes_[parent].log_likelihood;
+  const double null_l = params_.null_log_prob / scale_;  // log-probabilities in the scaled model's units
 
   std::vector<double> chi2_e(alternatives.size(), 0.0);
   std::vector<double> lower, upper;  // per child: null, then alternatives
-  lower.push_back(parent_l + params_.null_log_prob);
+  lower.push_back(parent_l + null_l);
   upper.push_back(lower.back());
   for (std::size_t a = 0; a < alternatives.size(); ++a) {
     for (const GraphEdge& edge : alternatives[a].edges) chi2_e[a] += EdgeChi2(at_start, edge);
-    lower.push_back(parent_l - 0.5 * chi2_e[a] + alternatives[a].match_log_prob);
-    upper.push_back(parent_l + alternatives[a].match_log_prob);
+    lower.push_back(parent_l - 0.5 * chi2_e[a] + alternatives[a].match_log_prob / scale_);
+    upper.push_back(parent_l + alternatives[a].match_log_prob / scale_);
   }
   const auto find_certain = [&lower, &upper]() {
     for (std::size_t c = 0; c < lower.size(); ++c) {
@@ -275,7 +290,7 @@ std::vector<std::int64_t> DataAssociationTree::EvaluateChildren(std::int64_t par
         gate_chi2[a] = std::max(gate_chi2[a], params_.gate_scale * GateChi2LowerBound(graph, edge));
       }
       gate_chi2[a] = std::min(gate_chi2[a], chi2_e[a]);  // the rise never exceeds the start's chi2
-      upper[a + 1] = parent_l - 0.5 * gate_chi2[a] + alternatives[a].match_log_prob;
+      upper[a + 1] = parent_l - 0.5 * gate_chi2[a] + alternatives[a].match_log_prob / scale_;
     }
     certain = find_certain();
     if (certain == 0) stats_.gated += static_cast<std::int64_t>(alternatives.size());
@@ -305,7 +320,7 @@ std::vector<std::int64_t> DataAssociationTree::EvaluateChildren(std::int64_t par
     } else {
       child.chi2 = Solve(parent, &alternatives[c - 1], &child.poses);
     }
-    child.log_likelihood = -0.5 * child.chi2 + child.log_prob_sum;
+    child.log_likelihood = Likelihood(child);
     nodes_.push_back(std::move(child));
     ++stats_.nodes;
     children.push_back(static_cast<std::int64_t>(nodes_.size()) - 1);
@@ -319,7 +334,7 @@ void DataAssociationTree::SolveDeferred(std::int64_t node) {
   n.chi2 = Solve(node, nullptr, &n.poses);
   n.unsolved_chi2 = 0.0;
   n.needs_solve = false;
-  n.log_likelihood = -0.5 * n.chi2 + n.log_prob_sum;
+  n.log_likelihood = Likelihood(n);
 }
 
 void DataAssociationTree::Retire(std::int64_t node) {
@@ -417,6 +432,349 @@ void DataAssociationTree::Backtrack() {
   }
 }
 
+// L in the units of chi2 (the calibrated model's L divided by scale_).
+double DataAssociationTree::Likelihood(const Node& node) const { return -0.5 * node.chi2 + node.log_prob_sum / scale_; }
+
+// The a posteriori variance factor of the current leaf, chi2 / redundancy (its constraints'
+// dimension minus its free poses'), once the redundancy reaches calibration_redundancy_min:
+// scale_ = redundancy / chi2 within [1, information_scale_max]. The frontier's L follow.
+void DataAssociationTree::Calibrate() {
+  if (params_.information_scale_max <= 1.0 || params_.calibration_redundancy_min <= 0) return;
+  const Node& leaf = nodes_[current_];
+  std::int64_t constraints = 0;
+  for (const GraphEdge& edge : base_.edges) constraints += edge.from < leaf.active && edge.to < leaf.active ? 1 : 0;
+  for (std::int64_t n = current_; nodes_[n].parent >= 0; n = nodes_[n].parent) {
+    if (nodes_[n].choice != kNullChoice) {
+      constraints += static_cast<std::int64_t>(decisions_[nodes_[n].depth - 1].alternatives[nodes_[n].choice].edges.size());
+    }
+  }
+  const std::int64_t redundancy = 3 * (constraints - (leaf.active - 1));
+  if (redundancy < params_.calibration_redundancy_min) return;
+  const double scale = leaf.chi2 > 0.0 ? std::clamp(static_cast<double>(redundancy) / leaf.chi2, 1.0, params_.information_scale_max)
+                                       : params_.information_scale_max;
+  if (scale == scale_) return;
+  scale_ = scale;
+  stats_.information_scale = scale_;
+  nodes_[current_].log_likelihood = Likelihood(nodes_[current_]);
+  for (const std::int64_t node : frontier_) nodes_[node].log_likelihood = Likelihood(nodes_[node]);
+}
+
+// The chain of a new leaf: the current leaf's path down to the first decision where
+// `choices` differ from its own, then new nodes (never in the frontier) to the current depth.
+// Returns the new leaf (not alive, no poses); nodes_ grows, so callers may shrink it back.
+std::int64_t DataAssociationTree::Branch(const std::vector<std::int64_t>& choices) {
+  const std::vector<std::int64_t> own = Choices();
+  const auto depth = static_cast<std::int64_t>(own.size());
+  std::int64_t first = 0;
+  while (first < depth && choices[first] == own[first]) ++first;
+  std::vector<std::int64_t> path(static_cast<std::size_t>(depth + 1), -1);  // node at each depth
+  for (std::int64_t n = current_; n >= 0; n = nodes_[n].parent) path[nodes_[n].depth] = n;
+  std::int64_t previous = path[first];
+  for (std::int64_t k = first; k < depth; ++k) {
+    Node node;
+    node.parent = previous;
+    node.depth = k + 1;
+    node.choice = choices[k];
+    node.active = nodes_[path[k + 1]].active;
+    node.alive = false;
+    nodes_.push_back(std::move(node));
+    previous = static_cast<std::int64_t>(nodes_.size()) - 1;
+  }
+  return previous;
+}
+
+// Solves the new leaf `node` (from Branch) from `poses` with the revision's iterations and
+// makes it the current leaf when its L is higher; else removes it (nodes_ back to
+// nodes_before). Returns whether it switched.
+bool DataAssociationTree::TrySwitch(std::int64_t node, std::vector<GraphPose> poses, double log_prob_sum,
+                                    std::size_t nodes_before) {
+  OptimizerParams optimizer = params_.optimizer;
+  optimizer.iterations_max = params_.revision_iterations;
+  const double chi2 = Solve(node, nullptr, &poses, optimizer);
+  Node& leaf = nodes_[node];
+  leaf.alive = true;
+  leaf.poses = std::move(poses);
+  leaf.chi2 = chi2;
+  leaf.log_prob_sum = log_prob_sum;
+  leaf.log_likelihood = Likelihood(leaf);
+  if (!(leaf.log_likelihood > nodes_[current_].log_likelihood)) {
+    nodes_.resize(nodes_before);  // nothing refers to the rejected chain
+    return false;
+  }
+  ++stats_.nodes;
+  frontier_.push_back(current_);
+  current_ = node;
+  return true;
+}
+
+// Step 4 within its budget (params.revision_*).
+void DataAssociationTree::Revise() {
+  if (params_.revision_chi2 <= 0.0 || params_.revision_solves_per_decision <= 0) return;
+  const std::vector<std::int64_t> choices = Choices();
+  const auto depth = static_cast<std::int64_t>(choices.size());
+  const std::int64_t committed = depth - std::max<std::int64_t>(params_.backtrack_window, 1);  // decisions below it
+  if (committed <= 0) return;
+  const std::int64_t active = nodes_[current_].active;
+  struct Match {
+    std::int64_t decision;
+    std::int64_t alternative;
+    std::int64_t earlier;  // ends of its first edge
+    std::int64_t later;
+    double chi2;           // its edges' chi2 at the poses
+  };
+  // The committed decisions' matches at `poses`: the accepted ones (their choice), or the
+  // rejected ones (their alternative with the lowest chi2 there).
+  const auto matches_at = [&](const std::vector<std::int64_t>& chosen, const std::vector<GraphPose>& poses,
+                              bool accepted) {
+    PoseGraph at;  // only the vertices, for EdgeChi2
+    for (std::int64_t v = 0; v < active; ++v) at.vertices.push_back(GraphVertex{v, poses[v]});
+    std::vector<Match> matches;
+    for (std::int64_t d = 0; d < committed; ++d) {
+      if ((chosen[d] != kNullChoice) != accepted) continue;
+      const std::vector<AssociationAlternative>& alternatives = decisions_[d].alternatives;
+      Match best{d, -1, 0, 0, std::numeric_limits<double>::infinity()};
+      for (std::size_t a = 0; a < alternatives.size(); ++a) {
+        if (accepted && static_cast<std::int64_t>(a) != chosen[d]) continue;
+        double chi2 = 0.0;
+        for (const GraphEdge& edge : alternatives[a].edges) chi2 += EdgeChi2(at, edge);
+        if (best.alternative < 0 || chi2 < best.chi2) {
+          const GraphEdge& edge = alternatives[a].edges.front();
+          best = Match{d, static_cast<std::int64_t>(a), std::min(edge.from, edge.to), std::max(edge.from, edge.to), chi2};
+        }
+      }
+      if (best.alternative >= 0) matches.push_back(best);
+    }
+    return matches;
+  };
+  // The matches linked to `seed`, transitively, by both ends within the cluster radius (index
+  // into `matches`, ascending).
+  const std::int64_t r = params_.revision_cluster_vertices;
+  const auto cluster_of = [r](const std::vector<Match>& matches, const std::vector<std::int64_t>& by_earlier,
+                              std::int64_t seed) {
+    std::vector<std::int64_t> cluster{seed};
+    std::vector<bool> in(matches.size(), false);
+    in[seed] = true;
+    for (std::size_t next = 0; next < cluster.size(); ++next) {
+      const Match& m = matches[cluster[next]];
+      auto it = std::lower_bound(by_earlier.begin(), by_earlier.end(), m.earlier - r,
+                                 [&matches](std::int64_t a, std::int64_t value) { return matches[a].earlier < value; });
+      for (; it != by_earlier.end() && matches[*it].earlier <= m.earlier + r; ++it) {
+        if (!in[*it] && std::llabs(matches[*it].later - m.later) <= r) {
+          in[*it] = true;
+          cluster.push_back(*it);
+        }
+      }
+    }
+    std::sort(cluster.begin(), cluster.end());
+    return cluster;
+  };
+  const auto sorted_by_earlier = [](const std::vector<Match>& matches) {
+    std::vector<std::int64_t> order(matches.size());
+    for (std::size_t m = 0; m < matches.size(); ++m) order[m] = static_cast<std::int64_t>(m);
+    std::sort(order.begin(), order.end(), [&matches](std::int64_t a, std::int64_t b) {
+      return matches[a].earlier != matches[b].earlier ? matches[a].earlier < matches[b].earlier : a < b;
+    });
+    return order;
+  };
+  struct Candidate {
+    double ratio;
+    std::vector<std::int64_t> cluster;  // indices into the matches
+    double score;
+  };
+  // Accepted clusters worth removing at `poses`: seeded by a match above revision_chi2,
+  // scored by their chi2 against the drop their removal needs; the best ratio first.
+  const auto removable = [&](const std::vector<Match>& matches, bool use_memo) {
+    const std::vector<std::int64_t> by_earlier = sorted_by_earlier(matches);
+    std::vector<Candidate> candidates;
+    std::vector<bool> seen(matches.size(), false);
+    for (std::size_t m = 0; m < matches.size(); ++m) {
+      if (seen[m] || !(matches[m].chi2 > params_.revision_chi2 / scale_)) continue;
+      std::vector<std::int64_t> cluster = cluster_of(matches, by_earlier, static_cast<std::int64_t>(m));
+      double score = 0.0, needed = 0.0;
+      for (const std::int64_t c : cluster) {
+        seen[c] = true;
+        score += matches[c].chi2;
+        needed += 2.0 * (decisions_[matches[c].decision].alternatives[matches[c].alternative].match_log_prob -
+                         params_.null_log_prob) / scale_;
+      }
+      if (!(score >= params_.revision_fraction * needed)) continue;
+      if (use_memo) {
+        const auto tried = revision_tried_.find(matches[cluster.front()].decision);
+        if (tried != revision_tried_.end() && score < tried->second + params_.revision_chi2 / scale_) continue;
+      }
+      candidates.push_back(Candidate{needed > 0.0 ? score / needed : std::numeric_limits<double>::infinity(),
+                                     std::move(cluster), score});
+    }
+    std::stable_sort(candidates.begin(), candidates.end(),
+                     [](const Candidate& a, const Candidate& b) { return a.ratio > b.ratio; });
+    return candidates;
+  };
+  const auto log_prob_of = [this](const std::vector<std::int64_t>& chosen) {
+    double sum = 0.0;
+    for (std::size_t d = 0; d < chosen.size(); ++d) {
+      sum += chosen[d] == kNullChoice ? params_.null_log_prob : decisions_[d].alternatives[chosen[d]].match_log_prob;
+    }
+    return sum;
+  };
+  std::int64_t solved = 0;
+  bool refined = false;
+  const auto refine_leaf = [&]() {  // the leaf with the same iterations: a candidate must not win by its longer solve
+    if (refined) return;
+    refined = true;
+    OptimizerParams optimizer = params_.optimizer;
+    optimizer.iterations_max = params_.revision_iterations;
+    Node& leaf = nodes_[current_];
+    std::vector<GraphPose> poses = leaf.poses;
+    const double chi2 = Solve(current_, nullptr, &poses, optimizer);
+    if (chi2 < leaf.chi2) {
+      leaf.poses = std::move(poses);
+      leaf.chi2 = chi2;
+      leaf.unsolved_chi2 = 0.0;
+      leaf.log_likelihood = Likelihood(leaf);
+    }
+  };
+  // (a) Accepted clusters the later decisions have made expensive: set them to the null.
+  const std::vector<Match> accepted = matches_at(choices, nodes_[current_].poses, true);
+  for (const Candidate& candidate : removable(accepted, true)) {
+    if (solved >= params_.revision_solves_per_decision) return;
+    if (!BudgetLeft()) {
+      stats_.budget_exhausted = true;
+      return;
+    }
+    refine_leaf();
+    revision_tried_[accepted[candidate.cluster.front()].decision] = candidate.score;
+    std::vector<std::int64_t> revised = choices;
+    for (const std::int64_t c : candidate.cluster) revised[accepted[c].decision] = kNullChoice;
+    const std::size_t nodes_before = nodes_.size();
+    const std::int64_t node = Branch(revised);
+    ++solved;
+    ++stats_.revisions_tried;
+    if (TrySwitch(node, nodes_[current_].poses, log_prob_of(revised), nodes_before)) {
+      ++stats_.revisions;
+      stats_.decisions_revised += static_cast<std::int64_t>(candidate.cluster.size());
+      return;  // one revision per decision: the leaf's chi2 have changed
+    }
+  }
+  // (b) Rejected clusters (at least two linked matches) that an accepted cluster may have
+  // pushed out: accept them (a solve), then set to the null the accepted cluster that this
+  // makes expensive, if any (a second solve); the leaf when its L is higher.
+  const std::vector<Match> rejected = matches_at(choices, nodes_[current_].poses, false);
+  const std::vector<std::int64_t> rejected_by_earlier = sorted_by_earlier(rejected);
+  std::vector<bool> seen(rejected.size(), false);
+  for (std::size_t m = 0; m < rejected.size(); ++m) {
+    if (solved >= params_.revision_solves_per_decision) return;
+    if (seen[m]) continue;
+    const std::vector<std::int64_t> cluster = cluster_of(rejected, rejected_by_earlier, static_cast<std::int64_t>(m));
+    for (const std::int64_t c : cluster) seen[c] = true;
+    if (cluster.size() < 2) continue;
+    const std::int64_t key = rejected[cluster.front()].decision;
+    const auto tried = swap_tried_.find(key);
+    if (tried != swap_tried_.end() && tried->second >= static_cast<std::int64_t>(cluster.size())) continue;
+    if (!BudgetLeft()) {
+      stats_.budget_exhausted = true;
+      return;
+    }
+    swap_tried_[key] = static_cast<std::int64_t>(cluster.size());
+    refine_leaf();
+    ++solved;
+    ++stats_.revisions_tried;
+    std::vector<std::int64_t> with = choices;
+    for (const std::int64_t c : cluster) with[rejected[c].decision] = rejected[c].alternative;
+    // Accepted: solved to see which accepted cluster it contradicts.
+    std::size_t nodes_before = nodes_.size();
+    std::int64_t node = Branch(with);
+    std::vector<GraphPose> poses = nodes_[current_].poses;
+    OptimizerParams optimizer = params_.optimizer;
+    optimizer.iterations_max = params_.revision_iterations;
+    Solve(node, nullptr, &poses, optimizer);
+    nodes_.resize(nodes_before);
+    std::vector<std::int64_t> swapped = with;
+    const std::vector<Match> accepted_there = matches_at(with, poses, true);
+    std::vector<Candidate> removals = removable(accepted_there, false);
+    std::int64_t removed = 0;
+    for (const Candidate& removal : removals) {
+      bool disjoint = true;  // never the cluster just accepted
+      for (const std::int64_t c : removal.cluster) disjoint = disjoint && choices[accepted_there[c].decision] != kNullChoice;
+      if (!disjoint) continue;
+      for (const std::int64_t c : removal.cluster) swapped[accepted_there[c].decision] = kNullChoice;
+      removed = static_cast<std::int64_t>(removal.cluster.size());
+      break;
+    }
+    nodes_before = nodes_.size();
+    node = Branch(swapped);
+    if (TrySwitch(node, std::move(poses), log_prob_of(swapped), nodes_before)) {
+      ++stats_.revisions;
+      stats_.decisions_revised += removed;
+      stats_.decisions_readmitted += static_cast<std::int64_t>(cluster.size());
+      return;
+    }
+  }
+}
+
+// Step 5: re-admission of rejected decisions.
+void DataAssociationTree::Readmit() {
+  if (!params_.readmit) return;
+  const std::vector<std::int64_t> choices = Choices();
+  const auto depth = static_cast<std::int64_t>(choices.size());
+  const Node& leaf = nodes_[current_];
+  PoseGraph at_leaf;  // only the vertices, for EdgeChi2
+  for (std::int64_t v = 0; v < leaf.active; ++v) at_leaf.vertices.push_back(GraphVertex{v, leaf.poses[v]});
+  const double null_l = params_.null_log_prob / scale_;
+  std::vector<std::int64_t> readmitted(static_cast<std::size_t>(depth), kNullChoice);
+  std::int64_t count = 0;
+  double chi2_added = 0.0, log_prob_change = 0.0;
+  for (std::int64_t d = 0; d < depth; ++d) {
+    if (choices[d] != kNullChoice) continue;
+    const std::vector<AssociationAlternative>& alternatives = decisions_[d].alternatives;
+    double best_gain = 0.0, best_chi2 = 0.0;
+    for (std::size_t a = 0; a < alternatives.size(); ++a) {
+      double chi2 = 0.0;
+      for (const GraphEdge& edge : alternatives[a].edges) chi2 += EdgeChi2(at_leaf, edge);
+      const double gain = -0.5 * chi2 + alternatives[a].match_log_prob / scale_ - null_l;
+      if (gain > params_.readmit_margin && gain > best_gain) {
+        best_gain = gain;
+        best_chi2 = chi2;
+        readmitted[d] = static_cast<std::int64_t>(a);
+      }
+    }
+    if (readmitted[d] == kNullChoice) continue;
+    ++count;
+    chi2_added += best_chi2;
+    log_prob_change += alternatives[readmitted[d]].match_log_prob - params_.null_log_prob;
+  }
+  if (count == 0 || !BudgetLeft()) return;
+  std::vector<std::int64_t> chosen = choices;
+  for (std::int64_t d = 0; d < depth; ++d) {
+    if (readmitted[d] != kNullChoice) chosen[d] = readmitted[d];
+  }
+  const std::size_t nodes_before = nodes_.size();
+  const std::int64_t previous = Branch(chosen);
+  // At the leaf's poses the candidate's chi2 is exactly the leaf's plus the readmitted
+  // edges' (so its L is higher by the sum of the gains); the warm re-solve only lowers it.
+  std::vector<GraphPose> poses = nodes_[current_].poses;
+  double chi2 = Solve(previous, nullptr, &poses);
+  const double at_start = nodes_[current_].chi2 + chi2_added;
+  if (!(chi2 <= at_start)) {
+    poses = nodes_[current_].poses;
+    chi2 = at_start;
+  }
+  Node& node = nodes_[previous];
+  node.alive = true;
+  node.poses = std::move(poses);
+  node.chi2 = chi2;
+  node.log_prob_sum = nodes_[current_].log_prob_sum + log_prob_change;
+  node.log_likelihood = Likelihood(node);
+  if (!(node.log_likelihood > nodes_[current_].log_likelihood)) {
+    nodes_.resize(nodes_before);
+    return;
+  }
+  ++stats_.nodes;
+  ++stats_.readmissions;
+  stats_.decisions_readmitted += count;
+  frontier_.push_back(current_);
+  current_ = previous;
+}
+
 Status DataAssociationTree::AddDecision(const AssociationDecision& decision) {
   const auto index = static_cast<std::int64_t>(decisions_.size());
   const auto vertices = static_cast<std::int64_t>(base_.vertices.size());
@@ -440,15 +798,18 @@ Status DataAssociationTree::AddDecision(const AssociationDecision& decision) {
     null_child.depth += 1;
     null_child.choice = kNullChoice;
     null_child.log_prob_sum += params_.null_log_prob;
-    null_child.log_likelihood += params_.null_log_prob;
+    null_child.log_likelihood = Likelihood(null_child);
     nodes_.push_back(std::move(null_child));
     ++stats_.nodes;
     Retire(current_);
     current_ = static_cast<std::int64_t>(nodes_.size()) - 1;
     return std::nullopt;
   }
+  Calibrate();                        // the information scale, from the current leaf
   current_ = ExpandGreedy(current_);  // step 1
   Backtrack();                        // step 2
+  Revise();                           // step 4
+  Readmit();                          // step 5
   return std::nullopt;
 }
 
@@ -466,7 +827,7 @@ PoseGraph DataAssociationTree::Graph() const {
   if (!tree_parent_.empty()) Extend(&poses, all);
   return GraphOf(current_, all, poses);
 }
-double DataAssociationTree::LogLikelihood() const { return nodes_[current_].log_likelihood; }
+double DataAssociationTree::LogLikelihood() const { return scale_ * nodes_[current_].log_likelihood; }
 double DataAssociationTree::Chi2() const { return nodes_[current_].chi2; }
 
 }  // namespace adit::slam

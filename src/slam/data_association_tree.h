@@ -40,6 +40,12 @@
 //      pruning); expansions_max and lm_iterations_max bound the whole search. Once either
 //      is spent, no more backtracking, and every later decision takes the null without a
 //      solve (no constraint is ever accepted unchecked); the result says so.
+//   4. Revision of committed decisions (params.revision_*): a committed match that the
+//      later decisions have made expensive (its chi2 at the current leaf) is set to the null
+//      with its local cluster of matches, the rest of the leaf's choices kept; the candidate
+//      is re-solved and becomes the leaf when its L is higher (a switch the window of step 2
+//      can no longer make: a locally consistent false group accepted before the loops that
+//      contradict it).
 // Growing map: when the base graph is an odometry tree (each vertex v > 0 has exactly one
 // base edge, to an earlier vertex), a node optimises only the vertices up to the highest one
 // its decisions name; later vertices follow the odometry at zero chi2 (so L is unchanged)
@@ -50,6 +56,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -93,6 +100,42 @@ struct DataAssociationParams {
   // With 0.5 a lone edge with log-probability 0 is rejected unsolved when its bound exceeds
   // 2 x 11.345.
   double gate_scale = 0.5;
+  // Step 4: revision of committed decisions (older than backtrack_window), which step 2 can
+  // no longer revise. A committed match whose edges' chi2 at the current leaf exceeds
+  // revision_chi2 seeds a cluster: the committed matches linked to it, transitively, by
+  // both ends within revision_cluster_vertices (a locally grouped run of matches, as in
+  // Latif et al.'s RRR clusters). When the cluster's chi2 at the leaf is at least
+  // revision_fraction of the chi2 drop its removal must bring for L to rise
+  // (2 (match_log_prob - null_log_prob) per match; removing it at fixed poses drops chi2 by
+  // exactly its chi2, re-solving drops it further), the candidate -- the leaf with the
+  // cluster set to the null, every other choice kept -- is re-solved (revision_iterations
+  // of warm LM from the leaf's poses) and becomes the leaf when its L is higher. At most
+  // revision_solves_per_decision candidates per decision, the best ratio first; a cluster is
+  // tried again only once its chi2 has grown by another revision_chi2. 0 for revision_chi2
+  // or the solves disables it.
+  double revision_chi2 = 5.6725;
+  std::int64_t revision_cluster_vertices = 2;
+  double revision_fraction = 0.5;
+  std::int64_t revision_solves_per_decision = 1;
+  std::int64_t revision_iterations = 30;
+  // Step 5: re-admission. A rejected decision (the null on the current leaf's path) whose
+  // best alternative would now raise L at the leaf's poses by more than readmit_margin --
+  // -chi2_e / 2 + match_log_prob > null_log_prob + margin, chi2_e its edges' chi2 there, so
+  // the rise is certain: exact at those poses, and a re-solve only lowers chi2 -- takes that
+  // alternative; all such decisions together, one warm re-solve. The matches that a false
+  // group (step 4) or an early map made look wrong come back.
+  bool readmit = true;
+  double readmit_margin = 0.0;
+  // Calibration (Calibrate): the information matrices may be pessimistic (Manhattan's
+  // clean optimum has chi2 146 for a redundancy of 6297, 0.023 per degree of freedom, so a
+  // false group can bend the map by metres for less than its nulls' penalty). Once the
+  // current leaf's redundancy (3 x (constraints - free poses), i.e. 3 per loop edge on an
+  // odometry tree) reaches calibration_redundancy_min, every chi2 in L is multiplied by
+  // the inverse of its a posteriori variance factor, redundancy / chi2, kept within
+  // [1, information_scale_max]: the information is only ever made more confident, as the
+  // data say it is. 1 (or a minimum of 0) disables it.
+  double information_scale_max = 4.0;
+  std::int64_t calibration_redundancy_min = 300;
   OptimizerParams optimizer = WarmOptimizerParams();  // per child: a short warm re-solve
 
   // A warm re-solve: few iterations, a small initial damping (the start is near the optimum).
@@ -107,6 +150,15 @@ struct DataAssociationParams {
     v.Field("lm_iterations_max", lm_iterations_max, "", "LM iterations in the whole search");
     v.Field("lazy_solve_chi2", lazy_solve_chi2, "", "chi2 a path may accept without re-solving");
     v.Field("gate_scale", gate_scale, "", "weight of the linearised chi2 lower bound (0: no gate)");
+    v.Field("readmit", readmit, "", "step 5: re-admit rejected decisions that now certainly raise L");
+    v.Field("readmit_margin", readmit_margin, "", "L rise a re-admission must bring at the leaf's poses");
+    v.Field("information_scale_max", information_scale_max, "", "largest information scale the calibration may apply (1: none)");
+    v.Field("calibration_redundancy_min", calibration_redundancy_min, "", "redundancy of the leaf before the calibration starts");
+    v.Field("revision_chi2", revision_chi2, "", "chi2 at the leaf of a committed match that seeds a cluster (0: none)");
+    v.Field("revision_cluster_vertices", revision_cluster_vertices, "", "vertices apart the ends of linked matches may be");
+    v.Field("revision_fraction", revision_fraction, "", "share of the needed chi2 drop a cluster's chi2 must reach");
+    v.Field("revision_solves_per_decision", revision_solves_per_decision, "", "revision candidates solved per decision");
+    v.Field("revision_iterations", revision_iterations, "", "LM iterations of a revision candidate's re-solve");
     v.Group("optimizer", optimizer, "warm re-solve of each child node");
   }
   bool IsValid(std::string* why) const;
@@ -123,6 +175,12 @@ struct DataAssociationStats {
   std::int64_t lm_iterations = 0;
   std::int64_t switches = 0;          // times the current leaf changed branch (step 2)
   std::int64_t dropped = 0;           // frontier nodes dropped out of the window
+  std::int64_t readmissions = 0;      // step 5's switches
+  std::int64_t decisions_readmitted = 0;  // rejected decisions they accepted
+  double information_scale = 1.0;     // the calibration's last scale
+  std::int64_t revisions_tried = 0;   // step 4's candidates solved
+  std::int64_t revisions = 0;         // of which became the leaf
+  std::int64_t decisions_revised = 0; // committed matches set to the null by them
   bool budget_exhausted = false;
 };
 
@@ -152,7 +210,7 @@ class DataAssociationTree {
   std::vector<std::int64_t> Choices() const;
   // The base graph plus the current leaf's edges, at the leaf's (warm, capped) optimum.
   PoseGraph Graph() const;
-  double LogLikelihood() const;
+  double LogLikelihood() const;  // of the calibrated model (stats().information_scale)
   double Chi2() const;
   const DataAssociationStats& stats() const { return stats_; }
 
@@ -177,10 +235,18 @@ class DataAssociationTree {
   std::int64_t Required(std::int64_t decision) const;
   void Extend(std::vector<GraphPose>* poses, std::int64_t active) const;
   double Solve(std::int64_t chain, const AssociationAlternative* extra, std::vector<GraphPose>* poses);
+  double Solve(std::int64_t chain, const AssociationAlternative* extra, std::vector<GraphPose>* poses,
+               const OptimizerParams& optimizer);
   std::vector<std::int64_t> EvaluateChildren(std::int64_t parent);
   void SolveDeferred(std::int64_t node);
   std::int64_t ExpandGreedy(std::int64_t node);
   void Backtrack();
+  void Revise();
+  void Calibrate();
+  void Readmit();
+  std::int64_t Branch(const std::vector<std::int64_t>& choices);
+  bool TrySwitch(std::int64_t node, std::vector<GraphPose> poses, double log_prob_sum, std::size_t nodes_before);
+  double Likelihood(const Node& node) const;
   void Retire(std::int64_t node);
   std::int64_t BestFrontier();
 
@@ -192,6 +258,9 @@ class DataAssociationTree {
   std::vector<std::int64_t> frontier_;  // node indices, alive, not expanded
   std::int64_t current_ = 0;
   DataAssociationStats stats_;
+  double scale_ = 1.0;                  // the calibration's information scale
+  std::map<std::int64_t, double> revision_tried_;  // step 4 (a): cluster's first decision -> its chi2 when tried
+  std::map<std::int64_t, std::int64_t> swap_tried_;  // step 4 (b): rejected cluster's first decision -> its size when tried
 };
 
 }  // namespace adit::slam

@@ -23,6 +23,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "base/pose2.h"
@@ -153,11 +154,14 @@ Verdict RunLazy(const PoseGraph& graph, const DataAssociationParams& params) {
   verdict.poses = polished.ok() ? Poses(polished.value().graph) : Poses(tree.value().Graph());
   verdict.seconds = Seconds(start);
   const DataAssociationStats& s = tree.value().stats();
-  char note[256];
-  std::snprintf(note, sizeof note, "%lld solves, %lld gated, %lld LM its, %lld backtracks, %lld switches%s",
+  char note[320];
+  std::snprintf(note, sizeof note,
+                "%lld solves, %lld gated, %lld LM its, %lld backtracks, %lld switches, %lld/%lld revisions (%lld matches), %lld readmissions (%lld), scale %.1f%s",
                 static_cast<long long>(s.solves), static_cast<long long>(s.gated), static_cast<long long>(s.lm_iterations),
                 static_cast<long long>(s.backtrack_expansions), static_cast<long long>(s.switches),
-                s.budget_exhausted ? ", budget exhausted" : "");
+                static_cast<long long>(s.revisions), static_cast<long long>(s.revisions_tried),
+                static_cast<long long>(s.decisions_revised), static_cast<long long>(s.readmissions),
+                static_cast<long long>(s.decisions_readmitted), s.information_scale, s.budget_exhausted ? ", budget exhausted" : "");
   verdict.note = note;
   return verdict;
 }
@@ -205,7 +209,56 @@ struct Options {
   bool dcs = true;
   bool random = true;
   bool grouped = true;
+  bool true_only = false;  // --true-only (rrr, B25b): keep only the loops labelled true (the labels' cap on recall)
+  bool diagnose = false;  // --diagnose: the accepted false loops' chi2 and the map without them
 };
+
+// --diagnose (Manhattan): each accepted false loop's chi2 at the verdict's poses, the largest
+// accepted true loops' chi2, and the chi2 / error of the accepted graph with the false loops
+// removed (a full LM run from the verdict's poses).
+void Diagnose(const PoseGraph& graph, const std::vector<int>& is_true, const Verdict& verdict,
+              const std::vector<GraphPose>& truth, const std::vector<bool>& has_truth) {
+  if (verdict.accepted.empty()) return;
+  PoseGraph with = graph, without = graph;
+  with.edges.clear();
+  without.edges.clear();
+  for (std::size_t v = 0; v < graph.vertices.size(); ++v) {
+    with.vertices[v].T_world_vertex = verdict.poses[v];
+    without.vertices[v].T_world_vertex = verdict.poses[v];
+  }
+  std::vector<std::pair<double, std::size_t>> true_chi2;
+  double false_sum = 0.0;
+  for (std::size_t i = 0; i < graph.edges.size(); ++i) {
+    if (!verdict.accepted[i] && is_true[i] == 1) {
+      std::fprintf(stderr, "diagnose: true loop %zu (%lld -> %lld) rejected\n", i, static_cast<long long>(graph.edges[i].from),
+                   static_cast<long long>(graph.edges[i].to));
+    }
+    if (!verdict.accepted[i]) continue;
+    with.edges.push_back(graph.edges[i]);
+    const double chi2 = EdgeChi2(with, graph.edges[i]);
+    if (IsLoopEdge(graph.edges[i]) && is_true[i] == 0) {
+      false_sum += chi2;
+      std::fprintf(stderr, "diagnose: false loop %zu (%lld -> %lld) accepted, chi2 %.3f\n", i,
+                   static_cast<long long>(graph.edges[i].from), static_cast<long long>(graph.edges[i].to), chi2);
+      continue;
+    }
+    without.edges.push_back(graph.edges[i]);
+    if (IsLoopEdge(graph.edges[i])) true_chi2.emplace_back(chi2, i);
+  }
+  std::sort(true_chi2.rbegin(), true_chi2.rend());
+  for (std::size_t k = 0; k < std::min<std::size_t>(15, true_chi2.size()); ++k) {
+    const GraphEdge& e = graph.edges[true_chi2[k].second];
+    std::fprintf(stderr, "diagnose: true loop %zu (%lld -> %lld) chi2 %.3f\n", true_chi2[k].second,
+                 static_cast<long long>(e.from), static_cast<long long>(e.to), true_chi2[k].first);
+  }
+  double total = 0.0;
+  for (const GraphEdge& e : with.edges) total += EdgeChi2(with, e);
+  auto relaxed = OptimizePoseGraph(without, OptimizerParams{});
+  if (!relaxed.ok()) return;
+  std::fprintf(stderr, "diagnose: chi2 %.3f with the accepted set (false loops' share %.3f); without the false loops %.3f (%lld its), error %.3f m\n",
+               total, false_sum, relaxed.value().chi2_final, static_cast<long long>(relaxed.value().iterations),
+               AlignedRms(Poses(relaxed.value().graph), truth, has_truth));
+}
 
 // DCS with warm, shorter LM runs: each reweighting starts from the previous optimum.
 OptimizerParams DcsOptimizer() {
@@ -237,6 +290,7 @@ int Manhattan(const Options& options, std::uint64_t seed, const std::vector<int>
       if (options.lazy) {
         const Verdict lazy = RunLazy(spoilt, options.tree);
         Row(name, "lazy tree", spoilt, is_true, lazy, lazy.poses.empty() ? NAN : AlignedRms(lazy.poses, truth, has_truth));
+        if (options.diagnose) Diagnose(spoilt, is_true, lazy, truth, has_truth);
       }
       if (options.dcs) {
         const Verdict dcs = RunDcs(spoilt, DcsOptimizer());
@@ -343,8 +397,33 @@ int Rrr(const Options& options, std::vector<std::string> files) {
     std::vector<GraphPose> truth;
     std::vector<bool> has_truth(graph.value().vertices.size(), false);
     const bool b25b = file.rfind("B25b", 0) == 0 && B25bTruth(graph.value().vertices.size(), &truth, &has_truth);
-    const std::vector<int> is_true = b25b ? LabelLoops(graph.value(), truth, has_truth)
-                                          : std::vector<int>(graph.value().edges.size(), -1);
+    std::vector<int> is_true = b25b ? LabelLoops(graph.value(), truth, has_truth)
+                                    : std::vector<int>(graph.value().edges.size(), -1);
+    if (b25b && options.true_only) {  // the oracle's input: odometry and the true-labelled loops
+      PoseGraph kept = graph.value();
+      kept.edges.clear();
+      std::vector<int> kept_true;
+      for (std::size_t i = 0; i < is_true.size(); ++i) {
+        if (IsLoopEdge(graph.value().edges[i]) && is_true[i] != 1) continue;
+        kept.edges.push_back(graph.value().edges[i]);
+        kept_true.push_back(is_true[i]);
+      }
+      graph.value() = std::move(kept);
+      is_true = std::move(kept_true);
+      // Are the true-labelled loops consistent with each other under the file's information?
+      // Least squares on all of them; count the loops beyond the acceptance test.
+      auto joint = OptimizePoseGraph(graph.value(), OptimizerParams{});
+      if (joint.ok()) {
+        long long beyond = 0, loops = 0;
+        for (const GraphEdge& e : joint.value().graph.edges) {
+          if (!IsLoopEdge(e)) continue;
+          ++loops;
+          beyond += EdgeChi2(joint.value().graph, e) > 11.345 ? 1 : 0;
+        }
+        std::fprintf(stderr, "%s: least squares on the %lld true-labelled loops: chi2 %.1f, %lld loops with chi2 > 11.345\n",
+                     file.c_str(), loops, joint.value().chi2_final, beyond);
+      }
+    }
     if (b25b) {
       long long t = 0, f = 0, u = 0;
       for (std::size_t i = 0; i < is_true.size(); ++i) {
@@ -384,10 +463,22 @@ int main(int argc, char** argv) {
       options.grouped = false;
     } else if (arg == "--grouped") {
       options.random = false;
+    } else if (arg == "--true-only") {
+      options.true_only = true;
+    } else if (arg == "--diagnose") {
+      options.diagnose = true;
     } else if (arg.rfind("--warm-iterations=", 0) == 0) {
       options.tree.optimizer.iterations_max = std::atoll(arg.c_str() + 18);
     } else if (arg.rfind("--gate-scale=", 0) == 0) {
       options.tree.gate_scale = std::atof(arg.c_str() + 13);
+    } else if (arg.rfind("--information-scale-max=", 0) == 0) {
+      options.tree.information_scale_max = std::atof(arg.c_str() + 24);
+    } else if (arg == "--no-readmit") {
+      options.tree.readmit = false;
+    } else if (arg.rfind("--null-log-prob=", 0) == 0) {
+      options.tree.null_log_prob = std::atof(arg.c_str() + 16);
+    } else if (arg.rfind("--revision-chi2=", 0) == 0) {
+      options.tree.revision_chi2 = std::atof(arg.c_str() + 16);
     } else if (arg.rfind("--window=", 0) == 0) {
       options.tree.backtrack_window = std::atoll(arg.c_str() + 9);
     } else {
@@ -410,6 +501,6 @@ int main(int argc, char** argv) {
   if (mode == "rrr") return Rrr(options, std::vector<std::string>(args.begin() + 1, args.end()));
   std::fprintf(stderr,
                "usage: data_association_eval [OPTIONS] manhattan [SEED [COUNT...]] | [OPTIONS] rrr [FILE...]\n"
-               "options: --lazy | --dcs, --random | --grouped, --warm-iterations=N, --gate-scale=X, --window=N\n");
+               "options: --lazy | --dcs, --random | --grouped, --diagnose, --true-only, --warm-iterations=N, --gate-scale=X, --window=N,\n         --null-log-prob=X, --revision-chi2=X (0: no revision of committed decisions),\n         --information-scale-max=X (1: no calibration), --no-readmit\n");
   return 2;
 }

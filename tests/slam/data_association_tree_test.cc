@@ -12,11 +12,19 @@
 //   - bad input is an error naming the decision, never a crash;
 //   - the gate (GateChi2LowerBound): never above the chi2 rise a full solve finds, close to
 //     it on a chain (where the path is the whole graph), and it rejects a false loop far
-//     from the map without a solve while the same search without the gate solves it.
+//     from the map without a solve while the same search without the gate solves it;
+//   - revision of committed decisions (step 4): a locally consistent false group accepted
+//     before the right matches that contradict it, more than the window's decisions old when
+//     they arrive, is set to the null once they make it expensive (4 a), or, when it made
+//     them be rejected, swapped for them (4 b); without step 4 it stays. When keeping it is
+//     the higher likelihood it stays, unless the information is calibrated (exact data:
+//     the calibration's cap).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "slam/data_association_tree.h"
@@ -344,6 +352,149 @@ TEST_CASE("the gate rejects a loop far from the map without a solve") {
   CHECK(ungated.stats().gated == 0);
   CHECK(gated.stats().solves < ungated.stats().solves);
   CHECK(gated.stats().solves == 1);  // the root only: the good loop is certain by its chi2
+}
+
+// A false group that the window commits before the loops contradicting it arrive (the
+// Manhattan + 1000 grouped failure, in small). Four laps of the square (64 poses, exact
+// odometry). Decisions, in the order of their later vertex:
+//   0-2:  poses 16, 17, 18 against 0, 1, 2, each aliased by shift_m (a locally grouped run
+//         of false matches, cheap while lap 2 is odometry only);
+//   3-6:  poses 19-22 against 9-12 shifted by 10 m (far off: the null, so the false group
+//         is more than backtrack_window decisions old before any contradiction);
+//   7-:   right matches, pose k + 16 against k, for poses 23..63: they contradict the group.
+struct FalseGroupCase {
+  PoseGraph base;
+  std::vector<AssociationDecision> decisions;
+  std::vector<int> is_true;  // per decision: 1 right match, 0 false, -1 far off (null)
+};
+
+FalseGroupCase MakeFalseGroupCase(double shift_m) {
+  FalseGroupCase c;
+  std::vector<GraphPose> truth;
+  c.base = MakeSquareLoop(64, &truth);
+  const auto add = [&c](AssociationAlternative alternative, int is_true) {
+    AssociationDecision decision;
+    decision.alternatives.push_back(std::move(alternative));
+    c.decisions.push_back(std::move(decision));
+    c.is_true.push_back(is_true);
+  };
+  for (int k = 0; k < 3; ++k) add(Loop(truth, k, 16 + k, shift_m, 0.0), 0);
+  for (int k = 0; k < 4; ++k) add(Loop(truth, 9 + k, 19 + k, 10.0, 0.0), -1);
+  for (int v = 23; v < 64; ++v) {
+    for (int back = 16; back <= v; back += 16) add(Loop(truth, v - back, v, 0.0, 0.0), 1);
+  }
+  return c;
+}
+
+struct FalseGroupRun {
+  std::vector<std::int64_t> after_group;  // the choices right after decision 2
+  std::vector<std::int64_t> choices;      // at the end
+  double log_likelihood = 0.0;
+  double chi2 = 0.0;
+  DataAssociationStats stats;
+};
+
+FalseGroupRun RunFalseGroup(const FalseGroupCase& c, const DataAssociationParams& params) {
+  DataAssociationTree tree = MakeTree(c.base, params);
+  FalseGroupRun run;
+  for (std::size_t d = 0; d < c.decisions.size(); ++d) {
+    REQUIRE_FALSE(tree.AddDecision(c.decisions[d]));
+    if (d == 2) run.after_group = tree.Choices();
+  }
+  run.choices = tree.Choices();
+  run.log_likelihood = tree.LogLikelihood();
+  run.chi2 = tree.Chi2();
+  run.stats = tree.stats();
+  return run;
+}
+
+// Accepted decisions of each kind: false (is_true 0) and right (is_true 1).
+std::pair<int, int> Accepted(const FalseGroupCase& c, const std::vector<std::int64_t>& choices) {
+  int wrong = 0, right = 0;
+  for (std::size_t d = 0; d < choices.size(); ++d) {
+    if (choices[d] == kNullChoice) continue;
+    (c.is_true[d] == 1 ? right : wrong) += 1;
+  }
+  return {wrong, right};
+}
+
+TEST_CASE("a committed false group is revised when the loops that contradict it arrive") {
+  const double shift_m = GENERATE(0.5, 0.6);
+  INFO("shift " << shift_m << " m");
+  const FalseGroupCase c = MakeFalseGroupCase(shift_m);
+  const int right_matches = static_cast<int>(std::count(c.is_true.begin(), c.is_true.end(), 1));
+  DataAssociationParams off;
+  off.revision_chi2 = 0.0;  // step 4 disabled: the search as before
+  const FalseGroupRun before = RunFalseGroup(c, off);
+  const FalseGroupRun after = RunFalseGroup(c, DataAssociationParams{});
+  // The construction: the group is accepted when it arrives (cheap against lap 2's
+  // odometry), and without step 4 it stays, committed by the window.
+  const std::vector<std::int64_t> group_accepted{0, 0, 0};
+  REQUIRE(before.after_group == group_accepted);
+  REQUIRE(after.after_group == group_accepted);
+  CHECK(Accepted(c, before.choices).first == 3);
+  CHECK(before.stats.revisions == 0);
+  CHECK(before.chi2 > 3.0 * 11.345 * 0.5);
+  // With step 4 the group goes once the right matches make it expensive, and they all stay.
+  CHECK(Accepted(c, after.choices) == std::make_pair(0, right_matches));
+  CHECK(after.stats.revisions >= 1);
+  CHECK(after.stats.decisions_revised >= 3);
+  CHECK(after.chi2 < 1e-6);  // exact odometry and right matches only
+  CHECK(after.log_likelihood > before.log_likelihood);
+  // Budgeted: no more candidates solved than one per decision.
+  CHECK(after.stats.revisions_tried <= after.stats.decisions);
+  // No candidate solves, no revision.
+  DataAssociationParams no_solves;
+  no_solves.revision_solves_per_decision = 0;
+  CHECK(RunFalseGroup(c, no_solves).choices == before.choices);
+}
+
+TEST_CASE("a false group that pushed the right matches out is swapped for them") {
+  // 1 m and more: the right matches that contradict the group are rejected when they arrive
+  // (so the group's own chi2 stays low and step 4 (a) has nothing to see); step 4 (b)
+  // accepts a rejected cluster of them, finds the group expensive there and drops it.
+  const double shift_m = GENERATE(1.0, 2.0);
+  INFO("shift " << shift_m << " m");
+  const FalseGroupCase c = MakeFalseGroupCase(shift_m);
+  const int right_matches = static_cast<int>(std::count(c.is_true.begin(), c.is_true.end(), 1));
+  DataAssociationParams off;
+  off.revision_chi2 = 0.0;
+  off.readmit = false;
+  const FalseGroupRun before = RunFalseGroup(c, off);
+  REQUIRE(before.after_group == std::vector<std::int64_t>{0, 0, 0});
+  CHECK(Accepted(c, before.choices).first == 3);
+  CHECK(Accepted(c, before.choices).second < right_matches);  // the construction: some were pushed out
+  const FalseGroupRun after = RunFalseGroup(c, DataAssociationParams{});
+  CHECK(Accepted(c, after.choices) == std::make_pair(0, right_matches));
+  CHECK(after.stats.revisions >= 1);
+  CHECK(after.stats.decisions_revised >= 3);
+  CHECK(after.chi2 < 1e-6);
+  CHECK(after.log_likelihood > before.log_likelihood);
+}
+
+TEST_CASE("a false group cheaper than its nulls stays, unless the information is calibrated") {
+  // 0.3 m: the right matches raise chi2 by less than the three nulls' penalty (2 x 5.67
+  // each), so with the file's information the leaf with the group has the higher L and
+  // step 4 must not remove it.
+  const FalseGroupCase c = MakeFalseGroupCase(0.3);
+  DataAssociationParams uncalibrated;
+  uncalibrated.information_scale_max = 1.0;
+  const FalseGroupRun kept = RunFalseGroup(c, uncalibrated);
+  CHECK(Accepted(c, kept.choices).first == 3);
+  CHECK(kept.stats.revisions == 0);
+  CHECK(kept.stats.information_scale == 1.0);
+  CHECK(kept.chi2 < 3.0 * 11.345);
+  // The odometry and the right matches are exact, so their a posteriori variance factor is
+  // ~0: the calibration goes to its cap (4), every chi2 weighs 4 times more, and the group
+  // is now worth removing.
+  DataAssociationParams calibrated;
+  calibrated.calibration_redundancy_min = 30;  // the case has 89 right matches: 267 at most
+  const FalseGroupRun removed = RunFalseGroup(c, calibrated);
+  CHECK(removed.stats.information_scale == calibrated.information_scale_max);
+  CHECK(Accepted(c, removed.choices).first == 0);
+  CHECK(Accepted(c, removed.choices).second == static_cast<int>(std::count(c.is_true.begin(), c.is_true.end(), 1)));
+  // The default minimum redundancy (300) is not reached here: no calibration.
+  CHECK(RunFalseGroup(c, DataAssociationParams{}).stats.information_scale == 1.0);
 }
 
 }  // namespace
