@@ -118,6 +118,7 @@ bool DataAssociationParams::IsValid(std::string* why) const {
   if (revision_cluster_vertices < 0) return fail("revision_cluster_vertices must be >= 0");
   if (!(information_scale_max >= 1.0) || !std::isfinite(information_scale_max)) return fail("information_scale_max must be finite and >= 1");
   if (calibration_redundancy_min < 0) return fail("calibration_redundancy_min must be >= 0");
+  if (!(calibration_ratio_min >= 1.0) || !std::isfinite(calibration_ratio_min)) return fail("calibration_ratio_min must be finite and >= 1");
   if (!(readmit_margin >= 0.0) || !std::isfinite(readmit_margin)) return fail("readmit_margin must be finite and >= 0");
   if (!(revision_fraction >= 0.0) || !std::isfinite(revision_fraction)) return fail("revision_fraction must be finite and >= 0");
   if (revision_solves_per_decision < 0) return fail("revision_solves_per_decision must be >= 0");
@@ -437,7 +438,8 @@ double DataAssociationTree::Likelihood(const Node& node) const { return -0.5 * n
 
 // The a posteriori variance factor of the current leaf, chi2 / redundancy (its constraints'
 // dimension minus its free poses'), once the redundancy reaches calibration_redundancy_min:
-// scale_ = redundancy / chi2 within [1, information_scale_max]. The frontier's L follow.
+// when redundancy / chi2 is at least calibration_ratio_min, scale_ = that ratio, at most
+// information_scale_max; else 1. The frontier's L follow.
 void DataAssociationTree::Calibrate() {
   if (params_.information_scale_max <= 1.0 || params_.calibration_redundancy_min <= 0) return;
   const Node& leaf = nodes_[current_];
@@ -450,8 +452,8 @@ void DataAssociationTree::Calibrate() {
   }
   const std::int64_t redundancy = 3 * (constraints - (leaf.active - 1));
   if (redundancy < params_.calibration_redundancy_min) return;
-  const double scale = leaf.chi2 > 0.0 ? std::clamp(static_cast<double>(redundancy) / leaf.chi2, 1.0, params_.information_scale_max)
-                                       : params_.information_scale_max;
+  const double ratio = leaf.chi2 > 0.0 ? static_cast<double>(redundancy) / leaf.chi2 : std::numeric_limits<double>::infinity();
+  const double scale = ratio >= params_.calibration_ratio_min ? std::min(ratio, params_.information_scale_max) : 1.0;
   if (scale == scale_) return;
   scale_ = scale;
   stats_.information_scale = scale_;

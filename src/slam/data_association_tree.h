@@ -130,12 +130,15 @@ struct DataAssociationParams {
   // clean optimum has chi2 146 for a redundancy of 6297, 0.023 per degree of freedom, so a
   // false group can bend the map by metres for less than its nulls' penalty). Once the
   // current leaf's redundancy (3 x (constraints - free poses), i.e. 3 per loop edge on an
-  // odometry tree) reaches calibration_redundancy_min, every chi2 in L is multiplied by
-  // the inverse of its a posteriori variance factor, redundancy / chi2, kept within
-  // [1, information_scale_max]: the information is only ever made more confident, as the
-  // data say it is. 1 (or a minimum of 0) disables it.
+  // odometry tree) reaches calibration_redundancy_min and redundancy / chi2 (the inverse
+  // of its a posteriori variance factor) is at least calibration_ratio_min, every chi2 in
+  // L weighs that ratio, at most information_scale_max, times more. The information is only
+  // ever made more confident, and only when the data say clearly that it is pessimistic:
+  // the accepted set is the consistent subset, so a ratio of ~2 is its selection alone
+  // (B25b). 1 for the cap (or a minimum of 0) disables it.
   double information_scale_max = 4.0;
   std::int64_t calibration_redundancy_min = 300;
+  double calibration_ratio_min = 10.0;
   OptimizerParams optimizer = WarmOptimizerParams();  // per child: a short warm re-solve
 
   // A warm re-solve: few iterations, a small initial damping (the start is near the optimum).
@@ -154,6 +157,7 @@ struct DataAssociationParams {
     v.Field("readmit_margin", readmit_margin, "", "L rise a re-admission must bring at the leaf's poses");
     v.Field("information_scale_max", information_scale_max, "", "largest information scale the calibration may apply (1: none)");
     v.Field("calibration_redundancy_min", calibration_redundancy_min, "", "redundancy of the leaf before the calibration starts");
+    v.Field("calibration_ratio_min", calibration_ratio_min, "", "redundancy / chi2 of the leaf from which it calibrates");
     v.Field("revision_chi2", revision_chi2, "", "chi2 at the leaf of a committed match that seeds a cluster (0: none)");
     v.Field("revision_cluster_vertices", revision_cluster_vertices, "", "vertices apart the ends of linked matches may be");
     v.Field("revision_fraction", revision_fraction, "", "share of the needed chi2 drop a cluster's chi2 must reach");
