@@ -659,7 +659,8 @@ void DataAssociationTree::Revise() {
   }
   // (b) Rejected clusters (at least two linked matches) that an accepted cluster may have
   // pushed out: accept them (a solve), then set to the null the accepted cluster that this
-  // makes expensive, if any (a second solve); the leaf when its L is higher.
+  // makes expensive, if any (a second solve); the leaf when its L is higher. A cluster is
+  // tried at sizes 2, 4, 8, ...
   const std::vector<Match> rejected = matches_at(choices, nodes_[current_].poses, false);
   const std::vector<std::int64_t> rejected_by_earlier = sorted_by_earlier(rejected);
   std::vector<bool> seen(rejected.size(), false);
@@ -671,7 +672,8 @@ void DataAssociationTree::Revise() {
     if (cluster.size() < 2) continue;
     const std::int64_t key = rejected[cluster.front()].decision;
     const auto tried = swap_tried_.find(key);
-    if (tried != swap_tried_.end() && tried->second >= static_cast<std::int64_t>(cluster.size())) continue;
+    // Tried again only once it has doubled (a run of matches grows by one per decision).
+    if (tried != swap_tried_.end() && 2 * tried->second > static_cast<std::int64_t>(cluster.size())) continue;
     if (!BudgetLeft()) {
       stats_.budget_exhausted = true;
       return;
