@@ -42,10 +42,15 @@
 //      solve (no constraint is ever accepted unchecked); the result says so.
 //   4. Revision of committed decisions (params.revision_*): a committed match that the
 //      later decisions have made expensive (its chi2 at the current leaf) is set to the null
-//      with its local cluster of matches, the rest of the leaf's choices kept; the candidate
-//      is re-solved and becomes the leaf when its L is higher (a switch the window of step 2
-//      can no longer make: a locally consistent false group accepted before the loops that
-//      contradict it).
+//      with its local cluster of matches, the rest of the leaf's choices kept; or a rejected
+//      cluster is accepted and the accepted cluster it contradicts dropped (a swap). The
+//      candidate is re-solved and becomes the leaf when its L is higher (a switch the window
+//      of step 2 can no longer make: a locally consistent false group accepted before the
+//      loops that contradict it).
+//   5. Re-admission (params.readmit): rejected decisions whose match now certainly raises L
+//      at the leaf's poses are accepted (one re-solve).
+// Calibration (params.information_scale_max ...): when the leaf's chi2 per degree of
+// freedom says the information is clearly pessimistic, every chi2 in L weighs more.
 // Growing map: when the base graph is an odometry tree (each vertex v > 0 has exactly one
 // base edge, to an earlier vertex), a node optimises only the vertices up to the highest one
 // its decisions name; later vertices follow the odometry at zero chi2 (so L is unchanged)
@@ -111,8 +116,14 @@ struct DataAssociationParams {
   // cluster set to the null, every other choice kept -- is re-solved (revision_iterations
   // of warm LM from the leaf's poses) and becomes the leaf when its L is higher. At most
   // revision_solves_per_decision candidates per decision, the best ratio first; a cluster is
-  // tried again only once its chi2 has grown by another revision_chi2. 0 for revision_chi2
-  // or the solves disables it.
+  // tried again only once its chi2 has grown by another revision_chi2 (all chi2 thresholds
+  // here are divided by the calibration's scale). (b) When that finds nothing, a committed
+  // rejected cluster of >= 2 matches (what a false group pushed out: its own chi2 then stays
+  // low) is accepted and solved; the accepted cluster that makes expensive there, chosen as
+  // in (a), is set to the null; the swap is solved and becomes the leaf when its L is
+  // higher (tried at cluster sizes 2, 4, 8, ...). The leaf itself is re-solved with the same
+  // iterations first, so a candidate never wins by its longer solve alone. 0 for
+  // revision_chi2 or the solves disables both.
   double revision_chi2 = 5.6725;
   std::int64_t revision_cluster_vertices = 2;
   double revision_fraction = 0.5;
