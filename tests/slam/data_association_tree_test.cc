@@ -18,7 +18,8 @@
 //     they arrive, is set to the null once they make it expensive (4 a), or, when it made
 //     them be rejected, swapped for them (4 b); without step 4 it stays. When keeping it is
 //     the higher likelihood it stays, unless the information is calibrated (exact data:
-//     the calibration's cap).
+//     the calibration's cap); a lone right match the group pushed out is re-admitted once
+//     the group goes (step 5), and stays out without step 5.
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -495,6 +496,56 @@ TEST_CASE("a false group cheaper than its nulls stays, unless the information is
   CHECK(Accepted(c, removed.choices).second == static_cast<int>(std::count(c.is_true.begin(), c.is_true.end(), 1)));
   // The default minimum redundancy (300) is not reached here: no calibration.
   CHECK(RunFalseGroup(c, DataAssociationParams{}).stats.information_scale == 1.0);
+}
+
+TEST_CASE("a right match the false group pushed out alone comes back once the group goes") {
+  // A false pair (16, 17 against 0, 1, aliased by 0.8 / 1 m), four far-off decisions, the
+  // right match 18 against 2 -- rejected: it contradicts the pair across one odometry step,
+  // and it is a lone match, no cluster for step 4 (b) -- four more far-off decisions, then
+  // the right matches of the other laps. Step 4 drops the pair; step 5 re-admits 18 -> 2.
+  const double shift_m = GENERATE(0.8, 1.0);
+  INFO("shift " << shift_m << " m");
+  FalseGroupCase c;
+  std::vector<GraphPose> truth;
+  c.base = MakeSquareLoop(64, &truth);
+  const auto add = [&c](AssociationAlternative alternative, int is_true) {
+    AssociationDecision decision;
+    decision.alternatives.push_back(std::move(alternative));
+    c.decisions.push_back(std::move(decision));
+    c.is_true.push_back(is_true);
+  };
+  add(Loop(truth, 0, 16, shift_m, 0.0), 0);
+  add(Loop(truth, 1, 17, shift_m, 0.0), 0);
+  for (int k = 0; k < 4; ++k) add(Loop(truth, 5 + k, 17, 10.0, 0.0), -1);
+  add(Loop(truth, 2, 18, 0.0, 0.0), 1);  // decision 6
+  for (int k = 0; k < 4; ++k) add(Loop(truth, 9 + k, 19 + k, 10.0, 0.0), -1);
+  for (int v = 23; v < 64; ++v) {
+    for (int back = 16; back <= v; back += 16) add(Loop(truth, v - back, v, 0.0, 0.0), 1);
+  }
+  const int right_matches = static_cast<int>(std::count(c.is_true.begin(), c.is_true.end(), 1));
+  const auto run = [&c](bool readmit) {
+    DataAssociationParams params;
+    params.readmit = readmit;
+    DataAssociationTree tree = MakeTree(c.base, params);
+    std::vector<std::int64_t> early;
+    for (std::size_t d = 0; d < c.decisions.size(); ++d) {
+      REQUIRE_FALSE(tree.AddDecision(c.decisions[d]));
+      if (d == 6) early = tree.Choices();
+    }
+    return std::make_pair(early, std::move(tree));
+  };
+  auto [early, with] = run(true);
+  // The construction: the pair is in and 18 -> 2 is out after decision 6.
+  REQUIRE(early == std::vector<std::int64_t>{0, 0, kNullChoice, kNullChoice, kNullChoice, kNullChoice, kNullChoice});
+  CHECK(Accepted(c, with.Choices()) == std::make_pair(0, right_matches));
+  CHECK(with.Choices()[6] == 0);
+  CHECK(with.stats().readmissions >= 1);
+  CHECK(with.Chi2() < 1e-6);
+  auto [early_without, without] = run(false);
+  CHECK(Accepted(c, without.Choices()).first == 0);       // step 4 still drops the pair
+  CHECK(without.Choices()[6] == kNullChoice);             // but 18 -> 2 stays out
+  CHECK(without.stats().readmissions == 0);
+  CHECK(with.LogLikelihood() > without.LogLikelihood());
 }
 
 }  // namespace
