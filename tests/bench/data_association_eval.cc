@@ -13,7 +13,12 @@
 // Usage: data_association_eval [--lazy|--dcs] [--random|--grouped] manhattan [SEED [COUNT...]]
 //        data_association_eval [--lazy|--dcs] rrr [FILE...]   (FILE relative to rrr_outliers/)
 // (--lazy / --dcs: one method only; --random / --grouped: one placement only; the tree's
-// --warm-iterations=N (LM iterations per re-solve), --gate-scale=X, --window=N.)
+// --warm-iterations=N (LM iterations per re-solve), --gate-scale=X, --window=N,
+// --null-log-prob=X, --revision-chi2=X (0: no step 4), --no-readmit (no step 5),
+// --information-scale-max=X (1: no calibration); --dcs-information-scale=X multiplies every
+// edge's information for DCS; --diagnose (Manhattan): the accepted false loops' chi2 and the
+// map without them; --true-only (B25b): only the true-labelled loops, and least squares on
+// them.)
 // Wall times are printed for information (steady clock; this is a tool, not the core).
 #include <algorithm>
 #include <chrono>
@@ -97,9 +102,11 @@ struct Verdict {
   std::string note;
 };
 
-Verdict RunDcs(const PoseGraph& graph, const OptimizerParams& optimizer) {
+Verdict RunDcs(const PoseGraph& input, const OptimizerParams& optimizer, double information_scale) {
   const auto start = std::chrono::steady_clock::now();
   Verdict verdict;
+  PoseGraph graph = input;  // --dcs-information-scale: every edge's information times it
+  for (GraphEdge& edge : graph.edges) edge.information *= information_scale;
   auto robust = OptimizeRobust(graph, optimizer, RobustParams{});
   verdict.seconds = Seconds(start);
   if (!robust.ok()) {
@@ -209,6 +216,7 @@ struct Options {
   bool dcs = true;
   bool random = true;
   bool grouped = true;
+  double dcs_information_scale = 1.0;  // --dcs-information-scale=X
   bool true_only = false;  // --true-only (rrr, B25b): keep only the loops labelled true (the labels' cap on recall)
   bool diagnose = false;  // --diagnose: the accepted false loops' chi2 and the map without them
 };
@@ -293,7 +301,7 @@ int Manhattan(const Options& options, std::uint64_t seed, const std::vector<int>
         if (options.diagnose) Diagnose(spoilt, is_true, lazy, truth, has_truth);
       }
       if (options.dcs) {
-        const Verdict dcs = RunDcs(spoilt, DcsOptimizer());
+        const Verdict dcs = RunDcs(spoilt, DcsOptimizer(), options.dcs_information_scale);
         Row(name, "DCS", spoilt, is_true, dcs, dcs.poses.empty() ? NAN : AlignedRms(dcs.poses, truth, has_truth));
       }
     }
@@ -440,7 +448,7 @@ int Rrr(const Options& options, std::vector<std::string> files) {
           b25b && !lazy.poses.empty() ? AlignedRms(lazy.poses, truth, has_truth) : NAN);
     }
     if (options.dcs) {
-      const Verdict dcs = RunDcs(graph.value(), DcsOptimizer());
+      const Verdict dcs = RunDcs(graph.value(), DcsOptimizer(), options.dcs_information_scale);
       Row(name, "DCS", graph.value(), is_true, dcs,
           b25b && !dcs.poses.empty() ? AlignedRms(dcs.poses, truth, has_truth) : NAN);
     }
@@ -473,6 +481,8 @@ int main(int argc, char** argv) {
       options.tree.gate_scale = std::atof(arg.c_str() + 13);
     } else if (arg.rfind("--information-scale-max=", 0) == 0) {
       options.tree.information_scale_max = std::atof(arg.c_str() + 24);
+    } else if (arg.rfind("--dcs-information-scale=", 0) == 0) {
+      options.dcs_information_scale = std::atof(arg.c_str() + 24);
     } else if (arg == "--no-readmit") {
       options.tree.readmit = false;
     } else if (arg.rfind("--null-log-prob=", 0) == 0) {
@@ -501,6 +511,6 @@ int main(int argc, char** argv) {
   if (mode == "rrr") return Rrr(options, std::vector<std::string>(args.begin() + 1, args.end()));
   std::fprintf(stderr,
                "usage: data_association_eval [OPTIONS] manhattan [SEED [COUNT...]] | [OPTIONS] rrr [FILE...]\n"
-               "options: --lazy | --dcs, --random | --grouped, --diagnose, --true-only, --warm-iterations=N, --gate-scale=X, --window=N,\n         --null-log-prob=X, --revision-chi2=X (0: no revision of committed decisions),\n         --information-scale-max=X (1: no calibration), --no-readmit\n");
+               "options: --lazy | --dcs, --random | --grouped, --diagnose, --true-only, --warm-iterations=N, --gate-scale=X, --window=N,\n         --null-log-prob=X, --revision-chi2=X (0: no revision of committed decisions),\n         --information-scale-max=X (1: no calibration), --no-readmit,\n         --dcs-information-scale=X\n");
   return 2;
 }
