@@ -459,9 +459,9 @@ std::int64_t Slam2d::Finish() {
   const std::int64_t last = maps_.back().index;
   bool optimized = false;
   const std::int64_t accepted = CloseLoops(scans_.back().time_us, last, &optimized);
-  // Once more over the whole graph: the consecutive edges since the last accepted closure
-  // were added at their own measurement (zero error), so this moves nothing unless a
-  // closure above left the optimiser short of its optimum.
+  // Once more over the whole graph. Each vertex since the last accepted closure was placed
+  // at the fusion of its scan-chain and odometry edges, the optimum of that pair alone but not
+  // of the whole graph: this solve lets those links settle against the closures.
   ++stats_.optimizations;
   Outcome<OptimizeResult> result = OptimizePoseGraph(graph_, params_.optimizer);
   if (result.ok()) graph_ = result.value().graph;
