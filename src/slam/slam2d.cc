@@ -43,6 +43,7 @@ bool Slam2dParams::IsValid(std::string* why) const {
   };
   if (recent_scans < 1 || recent_scans > 100) return fail("slam2d.recent_scans must be in 1..100");
   if (!(key_distance_m >= 0.0) || !(key_yaw_rad >= 0.0)) return fail("slam2d key thresholds must be >= 0");
+  if (!(guess_speed_mps_max >= 0.0)) return fail("slam2d.guess_speed_mps_max must be >= 0");
   if (!(local_map_distance_m > 0.0)) return fail("slam2d.local_map_distance_m must be > 0");
   if (local_map_key_scans_max < 1) return fail("slam2d.local_map_key_scans_max must be >= 1");
   if (!(local_map_voxel_m > 0.0)) return fail("slam2d.local_map_voxel_m must be > 0");
@@ -85,7 +86,7 @@ void Slam2d::AddOdometry(TimeUs time_us, const Odometry& odometry) {
   odom_latest_ = Pose2{odometry.x_m, odometry.y_m, odometry.yaw_rad};
 }
 
-Pose2 Slam2d::GuessIncrement() const {
+Pose2 Slam2d::GuessIncrement(TimeUs time_us) const {
   // Step 1: odometry when both ends are known (less its calibrated heading bias), else
   // constant velocity.
   if (odom_latest_ && odom_at_previous_scan_) {
@@ -93,7 +94,20 @@ Pose2 Slam2d::GuessIncrement() const {
     increment.yaw_rad += stats_.heading_bias_rad_per_m * std::hypot(increment.x_m, increment.y_m);
     return increment;
   }
-  return increment_previous_;
+  // The last step, bounded to guess_speed_mps_max over the time since the previous scan. In
+  // a drift the matcher can hold the weak axis near the guess, so one badly registered step,
+  // repeated unbounded, runs away along it (no_odometry: 0.1-0.2 m a scan at 75 Hz, 10-15 m/s
+  // for a vehicle at 0.35 m/s). Not scaled by the scan intervals' ratio: irregular CARMEN
+  // stamps (mit-csail) made that worse (docs/notes-sim-slam.md "Session 9 (lead)").
+  Pose2 increment = increment_previous_;
+  if (scans_.empty()) return increment;
+  const double step_max_m = params_.guess_speed_mps_max * 1e-6 * static_cast<double>(time_us - scans_.back().time_us);
+  const double step_m = std::hypot(increment.x_m, increment.y_m);
+  if (params_.guess_speed_mps_max > 0.0 && step_m > step_max_m) {
+    increment.x_m *= step_max_m / step_m;
+    increment.y_m *= step_max_m / step_m;
+  }
+  return increment;
 }
 
 double Slam2d::FirmSigmaM(const Pose2& increment) const {
@@ -198,7 +212,7 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
   if (!T_front_previous_) {
     T_front_base = Pose2{};  // the first scan defines the map frame
   } else {
-    const Pose2 increment_guess = GuessIncrement();
+    const Pose2 increment_guess = GuessIncrement(time_us);
     const Pose2 T_front_guess = *T_front_previous_ * increment_guess;
     // Step 2: match against the recent key scans, in the newest key scan's frame.
     const Pose2& T_front_key = key_scans_.back().T_front_base;

@@ -46,6 +46,7 @@ struct Slam2dParams {
   std::int64_t recent_scans = 5;           // key scans stacked as the matching reference
   double key_distance_m = 0.1;             // motion that makes a new key scan...
   double key_yaw_rad = 0.05;               // ...or this rotation (~3 degrees)
+  double guess_speed_mps_max = 2.0;        // without odometry: the constant-velocity guess's bound
   double local_map_distance_m = 5.0;       // path length of one local map (issue: 5 m)
   std::int64_t local_map_key_scans_max = 200;  // bounds a map's points when turning on the spot
   double local_map_voxel_m = 0.05;         // thinning of a finished map's points
@@ -130,6 +131,7 @@ struct Slam2dParams {
   void VisitFields(V& v) {
     v.Field("use_odometry", use_odometry, "", "use wheel odometry as the matching guess");
     v.Field("recent_scans", recent_scans, "", "key scans stacked as the matching reference");
+    v.Field("guess_speed_mps_max", guess_speed_mps_max, "m/s", "bound of the constant-velocity guess (no odometry); 0 = none");
     v.Field("key_distance_m", key_distance_m, "m", "motion from the last key scan that makes a key scan");
     v.Field("key_yaw_rad", key_yaw_rad, "rad", "rotation from the last key scan that makes a key scan");
     v.Field("local_map_distance_m", local_map_distance_m, "m", "path length of one local map");
@@ -253,7 +255,7 @@ class Slam2d {
     Pose2 T_anchor_base;
   };
 
-  Pose2 GuessIncrement() const;
+  Pose2 GuessIncrement(TimeUs time_us) const;
   bool GuessFromOdometry() const { return odom_latest_ && odom_at_previous_scan_; }
   Matrix3 OdometryInformation(const Pose2& increment) const;
   void Calibrate(const Pose2& odometry_increment, const Pose2& scan_increment, const ScanMatchResult& match);

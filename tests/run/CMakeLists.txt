@@ -1,6 +1,7 @@
 adit_add_test(run_test
   certify_test.cc
   expectations_test.cc
+  no_odometry_slam_test.cc
   retract_plan_test.cc
   runner_test.cc
   scenario_yaml_test.cc

@@ -1,0 +1,88 @@
+// Slam2d laser only on the simulator's no_odometry log (seed 1: 41 m into a featureless drift
+// on a 3-minute budget and back out, 23 k scans at 75 Hz), judged on the simulator's truth.
+// Without odometry the matching guess is the last step repeated; in the drift the matcher can
+// hold the weak axis near it, so one badly registered step (0.1-0.2 m a scan, 10-15 m/s)
+// was repeated on and on: 94 local maps (470 m of path) for a truth path of 79 m, ATE 74.8 m
+// aligned. Slam2dParams::guess_speed_mps_max bounds the guess at 2 m/s: 9.2 m, still a miss
+// against the 0.2 m (the front end's sampling bias: docs/notes-sim-slam.md).
+#include <catch2/catch.hpp>
+
+#include <cstdlib>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "io/file.h"
+#include "io/frame_log_reader.h"
+#include "io/map_writers.h"
+#include "run/runner.h"
+#include "run/scenario_yaml.h"
+#include "slam/slam2d.h"
+#include "slam/trajectory_error.h"
+
+namespace adit::run {
+namespace {
+
+struct LaserOnlyFigures {
+  double ate_aligned_m = 0.0;
+  std::int64_t local_maps = 0;
+};
+
+LaserOnlyFigures MapLaserOnly(const FrameLogContents& log, const std::vector<StampedPose>& truth,
+                              double guess_speed_mps_max) {
+  slam::Slam2dParams params;
+  params.use_odometry = false;
+  params.guess_speed_mps_max = guess_speed_mps_max;
+  slam::Slam2d slam(params);
+  const SensorInfo* laser = nullptr;  // the first laser's: the horizontal one
+  for (const Frame& frame : log.frames) {
+    const auto* scan = std::get_if<LaserScan>(&frame.data);
+    if (scan == nullptr) continue;
+    if (laser == nullptr) {
+      laser = log.sensors.Find(scan->sensor_id);
+      REQUIRE(laser != nullptr);
+    }
+    if (scan->sensor_id != laser->id) continue;
+    slam.AddScan(frame.time_us, *scan, laser->T_base_sensor);
+  }
+  slam.Finish();
+  const slam::TrajectoryErrorResult error =
+      slam::EvaluateTrajectory(slam.Trajectory(), truth, slam::TrajectoryErrorParams{});
+  return {error.aligned.translation_rmse_m, slam.stats().local_maps};
+}
+
+}  // namespace
+
+TEST_CASE("laser-only SLAM on no_odometry's log does not run away along the drift") {
+  Outcome<Scenario> s = LoadScenario(std::string(ADIT_SOURCE_DIR) + "/fixtures/scenarios/no_odometry.yaml");
+  REQUIRE(s.ok());
+  Outcome<sim::World> world = BuildScenarioWorld(s.value());
+  REQUIRE(world.ok());
+  const std::string dir = "/tmp/adit_no_odometry_slam_test";
+  std::system(("rm -rf " + dir).c_str());
+  RunOptions options;
+  options.out_dir = dir;
+  options.seed = 1;
+  REQUIRE(RunScenario(s.value(), world.value(), options).ok());
+  Outcome<FrameLogContents> log = ReadFrameLogFile(dir + "/" + kFramesFile);
+  REQUIRE(log.ok());
+  Outcome<std::string> truth_text = ReadFile(dir + "/" + kTruthFile);
+  REQUIRE(truth_text.ok());
+  Outcome<std::vector<StampedPose>> truth = ParseTum(truth_text.value(), kTruthFile);
+  REQUIRE(truth.ok());
+
+  const LaserOnlyFigures unbounded = MapLaserOnly(log.value(), truth.value(), 0.0);
+  const LaserOnlyFigures bounded = MapLaserOnly(log.value(), truth.value(), 2.0);
+  INFO("ATE aligned: unbounded " << unbounded.ate_aligned_m << " m (" << unbounded.local_maps
+                                 << " local maps), bounded " << bounded.ate_aligned_m << " m ("
+                                 << bounded.local_maps << " local maps); truth path 79 m");
+  // The case is what it claims: unbounded, the estimate runs away (measured 74.8 m, 94 maps).
+  CHECK(unbounded.ate_aligned_m > 40.0);
+  CHECK(unbounded.local_maps > 60);
+  // Bounded: measured 9.2 m and 23 local maps (115 m of path for 79). A miss against the
+  // issue's 0.2 m, held here as a bound against the runaway coming back.
+  CHECK(bounded.ate_aligned_m < 15.0);
+  CHECK(bounded.local_maps < 30);
+}
+
+}  // namespace adit::run
