@@ -146,6 +146,16 @@ double Median(std::vector<double> values) {
   std::nth_element(values.begin(), middle, values.end());
   return *middle;
 }
+
+// Appends `value` to a window of at most `window` values, overwriting the oldest once full
+// (`next` is the slot to overwrite).
+void PushWindowed(double value, std::size_t window, std::size_t next, std::vector<double>* values) {
+  if (values->size() < window) {
+    values->push_back(value);
+  } else {
+    (*values)[next] = value;
+  }
+}
 }  // namespace
 
 void Slam2d::Calibrate(const Pose2& odometry_increment, const Pose2& scan_increment, const ScanMatchResult& match) {
@@ -186,13 +196,8 @@ void Slam2d::Calibrate(const Pose2& odometry_increment, const Pose2& scan_increm
   const double heading_z2 = e.yaw_rad * e.yaw_rad / (sigma_rad * sigma_rad);
   const double translation_z2 = (e.x_m * e.x_m + e.y_m * e.y_m) / (sigma_m * sigma_m);
   const std::size_t window = static_cast<std::size_t>(params_.calibration_scans);
-  if (heading_z2_.size() < window) {
-    heading_z2_.push_back(heading_z2);
-    translation_z2_.push_back(translation_z2);
-  } else {
-    heading_z2_[calibration_next_] = heading_z2;
-    translation_z2_[calibration_next_] = translation_z2;
-  }
+  PushWindowed(heading_z2, window, calibration_next_, &heading_z2_);
+  PushWindowed(translation_z2, window, calibration_next_, &translation_z2_);
   calibration_next_ = (calibration_next_ + 1) % window;
   // Median, not mean: a slip or a wrong match among the window must not decide. For a
   // Gaussian, the median of z^2 is 0.455 (1 dof) and 1.386 (2 dof) times sigma^2.
@@ -365,13 +370,8 @@ Pose2 Slam2d::AddOdometryEdge(const GraphEdge& scan_edge, double length_m) {
   const double heading_q = d.yaw_rad * d.yaw_rad / length;
   const double translation_q = (d.x_m * d.x_m + d.y_m * d.y_m) / length;
   const std::size_t window = static_cast<std::size_t>(params_.odometry_edge_window);
-  if (link_heading_q_.size() < window) {
-    link_heading_q_.push_back(heading_q);
-    link_translation_q_.push_back(translation_q);
-  } else {
-    link_heading_q_[link_next_] = heading_q;
-    link_translation_q_[link_next_] = translation_q;
-  }
+  PushWindowed(heading_q, window, link_next_, &link_heading_q_);
+  PushWindowed(translation_q, window, link_next_, &link_translation_q_);
   link_next_ = (link_next_ + 1) % window;
   if (static_cast<std::int64_t>(link_heading_q_.size()) < params_.odometry_edge_links_min) return scan_increment;
   // Median, not mean: a slip, a wrong match or a fallback stretch must not decide. For a
@@ -388,9 +388,10 @@ Pose2 Slam2d::AddOdometryEdge(const GraphEdge& scan_edge, double length_m) {
   const double scale2 = params_.odometry_edge_scale * params_.odometry_edge_scale;
   const double chain_variance_rad2 = 1.0 / scan_edge.information(2, 2);
   const double disagreement_rad2 = heading_q_sigma * length;
-  const double sigma_rad = std::sqrt(params_.odometry_edge_sigma_rad * params_.odometry_edge_sigma_rad +
-                                     std::max(disagreement_rad2 - chain_variance_rad2, scale2 * disagreement_rad2));
-  odometry_heading_variance_per_m_ = std::max(disagreement_rad2 - chain_variance_rad2, scale2 * disagreement_rad2) / length;
+  const double odometry_variance_rad2 = std::max(disagreement_rad2 - chain_variance_rad2, scale2 * disagreement_rad2);
+  const double sigma_rad =
+      std::sqrt(params_.odometry_edge_sigma_rad * params_.odometry_edge_sigma_rad + odometry_variance_rad2);
+  odometry_heading_variance_per_m_ = odometry_variance_rad2 / length;
   const double sigma_m = params_.odometry_edge_translation
                              ? std::sqrt(params_.odometry_edge_sigma_m * params_.odometry_edge_sigma_m +
                                          scale2 * translation_q_sigma * length)

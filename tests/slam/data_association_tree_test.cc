@@ -367,18 +367,21 @@ struct FalseGroupCase {
   PoseGraph base;
   std::vector<AssociationDecision> decisions;
   std::vector<int> is_true;  // per decision: 1 right match, 0 false, -1 far off (null)
+
+  // A decision with one alternative (and "no constraint"), labelled.
+  void Add(AssociationAlternative alternative, int label) {
+    AssociationDecision decision;
+    decision.alternatives.push_back(std::move(alternative));
+    decisions.push_back(std::move(decision));
+    is_true.push_back(label);
+  }
 };
 
 FalseGroupCase MakeFalseGroupCase(double shift_m) {
   FalseGroupCase c;
   std::vector<GraphPose> truth;
   c.base = MakeSquareLoop(64, &truth);
-  const auto add = [&c](AssociationAlternative alternative, int is_true) {
-    AssociationDecision decision;
-    decision.alternatives.push_back(std::move(alternative));
-    c.decisions.push_back(std::move(decision));
-    c.is_true.push_back(is_true);
-  };
+  const auto add = [&c](AssociationAlternative alternative, int is_true) { c.Add(std::move(alternative), is_true); };
   for (int k = 0; k < 3; ++k) add(Loop(truth, k, 16 + k, shift_m, 0.0), 0);
   for (int k = 0; k < 4; ++k) add(Loop(truth, 9 + k, 19 + k, 10.0, 0.0), -1);
   for (int v = 23; v < 64; ++v) {
@@ -508,12 +511,7 @@ TEST_CASE("a right match the false group pushed out alone comes back once the gr
   FalseGroupCase c;
   std::vector<GraphPose> truth;
   c.base = MakeSquareLoop(64, &truth);
-  const auto add = [&c](AssociationAlternative alternative, int is_true) {
-    AssociationDecision decision;
-    decision.alternatives.push_back(std::move(alternative));
-    c.decisions.push_back(std::move(decision));
-    c.is_true.push_back(is_true);
-  };
+  const auto add = [&c](AssociationAlternative alternative, int is_true) { c.Add(std::move(alternative), is_true); };
   add(Loop(truth, 0, 16, shift_m, 0.0), 0);
   add(Loop(truth, 1, 17, shift_m, 0.0), 0);
   for (int k = 0; k < 4; ++k) add(Loop(truth, 5 + k, 17, 10.0, 0.0), -1);
