@@ -41,16 +41,27 @@ using ReferenceModel = ScanReferenceModel;
 
 // The unit normal of the line through the neighbours of reference point `index`; zero if
 // they do not lie on a line (a corner); NaN if there are fewer than three (isolated).
-Eigen::Vector2d LineNormal(const ReferenceModel& model, int index, const ScanMatchParams& p, double* other2_m2) {
+// span_m_min > 0 (FitScanLines): more neighbours, up to kMaxK, are taken while the farthest
+// used is nearer than span_m_min / 2, so a dense scan's normal is not fitted over a few
+// centimetres, where the range noise tilts it.
+Eigen::Vector2d LineNormal(const ReferenceModel& model, int index, const ScanMatchParams& p, double* other2_m2,
+                           double span_m_min = 0.0) {
   PointNeighbor neighbors[PointKdTree::kMaxK];
-  const int k = static_cast<int>(std::min<std::int64_t>(p.normal_neighbors, PointKdTree::kMaxK));
+  const int k_min = static_cast<int>(std::min<std::int64_t>(p.normal_neighbors, PointKdTree::kMaxK));
+  const int k = span_m_min > 0.0 ? PointKdTree::kMaxK : k_min;
   // Hints: the points next to it in the cloud's order, neighbouring beams of one scan.
   int hints[PointKdTree::kMaxK];
   const int first = std::max(0, index - k / 2);
   const int hint_count = std::min(k, model.cloud.size() - first);
   for (int h = 0; h < hint_count; ++h) hints[h] = first + h;
-  const int count = model.tree.KNearest(model.cloud.points_m[index], k, p.normal_radius_m * p.normal_radius_m,
-                                        hints, hint_count, neighbors);
+  int count = model.tree.KNearest(model.cloud.points_m[index], k, p.normal_radius_m * p.normal_radius_m,
+                                  hints, hint_count, neighbors);
+  if (span_m_min > 0.0) {
+    const double reach2_m2 = 0.25 * span_m_min * span_m_min;
+    int used = std::min(count, k_min);
+    while (used < count && neighbors[used - 1].distance2_m2 < reach2_m2) ++used;
+    count = used;
+  }
   // The nearest other point is the first other in the list; with none there, it lies
   // beyond the search radius (the list holds every point within it when not full).
   *other2_m2 = p.normal_radius_m * p.normal_radius_m;
@@ -80,12 +91,12 @@ Eigen::Vector2d LineNormal(const ReferenceModel& model, int index, const ScanMat
   return eigen.eigenvectors().col(0).normalized();
 }
 
-void ComputeNormals(const ScanMatchParams& params, ReferenceModel* model) {
+void ComputeNormals(const ScanMatchParams& params, ReferenceModel* model, double span_m_min = 0.0) {
   model->normals.resize(model->cloud.points_m.size());
   model->isolated.resize(model->cloud.points_m.size());
   model->other2_m2.resize(model->cloud.points_m.size());
   for (int i = 0; i < model->cloud.size(); ++i) {
-    const Eigen::Vector2d normal = LineNormal(*model, i, params, &model->other2_m2[i]);
+    const Eigen::Vector2d normal = LineNormal(*model, i, params, &model->other2_m2[i], span_m_min);
     // An isolated point is a sparse sample (a far wall at grazing incidence): the scan's
     // closest point to it is a different sample, so a point-to-point pull there is
     // spurious -- in a featureless corridor it would invent a constraint along the axis.
@@ -445,6 +456,69 @@ ScanReference::ScanReference(const PointCloud2& reference, const ScanMatchParams
   model_->line_ratio_max = params.line_ratio_max;
   model_->line_noise_m = params.line_noise_m;
   ComputeNormals(params, model_.get());
+}
+
+ScanLines FitScanLines(const PointCloud2& scan, const ScanMatchParams& params, double span_m_min) {
+  ADIT_CHECK(params.IsValid(nullptr));
+  ADIT_CHECK(span_m_min >= 0.0);
+  ScanReferenceModel model(FinitePoints(scan));
+  ComputeNormals(params, &model, span_m_min);
+  ScanLines lines;
+  lines.cloud = std::move(model.cloud);
+  lines.normals = std::move(model.normals);
+  lines.isolated = std::move(model.isolated);
+  return lines;
+}
+
+namespace {
+
+PointCloud2 StackParts(const std::vector<PlacedScanLines>& parts) {
+  PointCloud2 stack;
+  for (const PlacedScanLines& part : parts) {
+    ADIT_CHECK(part.lines != nullptr);
+    AppendTransformed(part.lines->cloud, part.T_ref_part, &stack);
+  }
+  return stack;
+}
+
+}  // namespace
+
+ScanReference::ScanReference(const std::vector<PlacedScanLines>& parts, const ScanMatchParams& params)
+    : model_(std::make_unique<ScanReferenceModel>(StackParts(parts))) {
+  ADIT_CHECK(params.IsValid(nullptr));
+  ScanReferenceModel& model = *model_;
+  model.normal_neighbors = params.normal_neighbors;
+  model.normal_radius_m = params.normal_radius_m;
+  model.line_ratio_max = params.line_ratio_max;
+  model.line_noise_m = params.line_noise_m;
+  const std::size_t n = model.cloud.points_m.size();
+  model.normals.reserve(n);
+  model.isolated.reserve(n);
+  for (const PlacedScanLines& part : parts) {
+    ADIT_CHECK(part.lines->normals.size() == part.lines->cloud.points_m.size() &&
+               part.lines->isolated.size() == part.lines->cloud.points_m.size());
+    const double c = std::cos(part.T_ref_part.yaw_rad);
+    const double s = std::sin(part.T_ref_part.yaw_rad);
+    for (std::size_t i = 0; i < part.lines->normals.size(); ++i) {
+      const Eigen::Vector2d& v = part.lines->normals[i];
+      model.normals.emplace_back(c * v.x() - s * v.y(), s * v.x() + c * v.y());
+      model.isolated.push_back(part.lines->isolated[i]);
+    }
+  }
+  // The nearest other point of the stack (a lower bound capped at the normal radius, as
+  // LineNormal gives it): NearestFromHint's shortcut must see the other scans' points too.
+  model.other2_m2.assign(n, params.normal_radius_m * params.normal_radius_m);
+  PointNeighbor neighbors[2];
+  for (std::size_t i = 0; i < n; ++i) {
+    const int hint = static_cast<int>(i);
+    const int count = model.tree.KNearest(model.cloud.points_m[i], 2, model.other2_m2[i], &hint, 1, neighbors);
+    for (int j = 0; j < count; ++j) {
+      if (neighbors[j].index != hint) {
+        model.other2_m2[i] = std::min(model.other2_m2[i], neighbors[j].distance2_m2);
+        break;
+      }
+    }
+  }
 }
 
 ScanReference::~ScanReference() = default;

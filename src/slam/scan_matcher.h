@@ -31,6 +31,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -115,6 +116,30 @@ struct ScanMatchResult {
   bool ok() const { return failure.empty(); }
 };
 
+// Step 2 on one scan alone: its finite points with the line normal of each (zero: no line)
+// and its isolation flag (too few neighbours), fitted from the scan's OWN neighbours. On one
+// scan neighbours are spaced by the beam angle, so a wall's k nearest span its true shape;
+// on a stack of recent scans taken a few centimetres apart they are the other scans' samples
+// of the same beams, a blob the range noise alone makes fail the line test, and the
+// point-to-point rows that result pull a scan back onto the older scans' samples (the front
+// end's steps come out short: docs/notes-sim-slam.md, sessions 9-10). Only the normal_* and
+// line_* fields of `params` are used.
+struct ScanLines {
+  PointCloud2 cloud;                     // the finite points
+  std::vector<Eigen::Vector2d> normals;  // unit normal per point, or zero where no line fits
+  std::vector<unsigned char> isolated;   // 1: fewer than three neighbours within the radius
+};
+// span_m_min > 0: a point's neighbourhood grows past normal_neighbors (up to 16) while its
+// farthest point is nearer than span_m_min / 2, so a dense scan's normal is not fitted over a
+// few centimetres of wall, where the range noise tilts it. 0: normal_neighbors, as ever.
+ScanLines FitScanLines(const PointCloud2& scan, const ScanMatchParams& params, double span_m_min = 0.0);
+
+// One scan's lines placed in the reference frame: T_ref_part maps its points and normals.
+struct PlacedScanLines {
+  const ScanLines* lines = nullptr;
+  Pose2 T_ref_part;
+};
+
 // The reference side of step 1-2, prepared once: its finite points, their k-d tree and line
 // normals. Matching many scans against one reference (Slam2d between key scans: most scans
 // are not key scans) then builds them once, not per scan; the results are the same bytes as
@@ -124,6 +149,10 @@ struct ScanReferenceModel;
 class ScanReference {
  public:
   ScanReference(const PointCloud2& reference, const ScanMatchParams& params);
+  // The stack of several scans, each keeping the normals and isolation flags fitted on its
+  // own points (FitScanLines, with the same normal_* / line_* params), transformed into the
+  // reference frame; closest points are searched over the whole stack.
+  ScanReference(const std::vector<PlacedScanLines>& parts, const ScanMatchParams& params);
   ~ScanReference();
   ScanReference(ScanReference&&) noexcept;
   ScanReference& operator=(ScanReference&&) noexcept;

@@ -42,6 +42,7 @@ bool Slam2dParams::IsValid(std::string* why) const {
     return false;
   };
   if (recent_scans < 1 || recent_scans > 100) return fail("slam2d.recent_scans must be in 1..100");
+  if (!(reference_normal_span_m >= 0.0)) return fail("slam2d.reference_normal_span_m must be >= 0");
   if (!(key_distance_m >= 0.0) || !(key_yaw_rad >= 0.0)) return fail("slam2d key thresholds must be >= 0");
   if (!(guess_speed_mps_max >= 0.0)) return fail("slam2d.guess_speed_mps_max must be >= 0");
   if (!(local_map_distance_m > 0.0)) return fail("slam2d.local_map_distance_m must be > 0");
@@ -277,7 +278,8 @@ bool Slam2d::IsKeyScan(const Pose2& T_front_base) const {
 }
 
 void Slam2d::AddKeyScan(const Pose2& T_front_base, const PointCloud2& cloud_base) {
-  key_scans_.push_back({T_front_base, cloud_base});
+  key_scans_.push_back({T_front_base, cloud_base, {}});
+  if (params_.reference_normals_per_scan) key_scans_.back().lines_base = FitScanLines(cloud_base, params_.matcher, params_.reference_normal_span_m);
   while (static_cast<std::int64_t>(key_scans_.size()) > params_.recent_scans) key_scans_.pop_front();
   RebuildReference();
 }
@@ -285,6 +287,13 @@ void Slam2d::AddKeyScan(const Pose2& T_front_base, const PointCloud2& cloud_base
 void Slam2d::RebuildReference() {
   reference_.points_m.clear();
   const Pose2& T_front_newest = key_scans_.back().T_front_base;
+  if (params_.reference_normals_per_scan) {
+    std::vector<PlacedScanLines> parts;
+    parts.reserve(key_scans_.size());
+    for (const KeyScan& key : key_scans_) parts.push_back({&key.lines_base, Between(T_front_newest, key.T_front_base)});
+    reference_model_.emplace(parts, params_.matcher);
+    return;
+  }
   for (const KeyScan& key : key_scans_) AppendTransformed(key.cloud_base, Between(T_front_newest, key.T_front_base), &reference_);
   reference_model_.emplace(reference_, params_.matcher);
 }

@@ -44,6 +44,13 @@ namespace adit::slam {
 struct Slam2dParams {
   bool use_odometry = true;                // false: ignore AddOdometry (must work without)
   std::int64_t recent_scans = 5;           // key scans stacked as the matching reference
+  // Each key scan's line normals fitted on its own points (FitScanLines), then stacked; off:
+  // fitted on the stack, whose dense, noisy neighbourhoods fail the line test and pull each
+  // scan back onto the older key scans' samples (docs/notes-sim-slam.md, session 10).
+  bool reference_normals_per_scan = false;
+  // With reference_normals_per_scan: a key scan's normal neighbourhood grows until it spans
+  // this much (FitScanLines' span_m_min); 0: normal_neighbors points, however close.
+  double reference_normal_span_m = 0.0;
   double key_distance_m = 0.1;             // motion that makes a new key scan...
   double key_yaw_rad = 0.05;               // ...or this rotation (~3 degrees)
   double guess_speed_mps_max = 2.0;        // without odometry: the constant-velocity guess's bound
@@ -131,6 +138,8 @@ struct Slam2dParams {
   void VisitFields(V& v) {
     v.Field("use_odometry", use_odometry, "", "use wheel odometry as the matching guess");
     v.Field("recent_scans", recent_scans, "", "key scans stacked as the matching reference");
+    v.Field("reference_normals_per_scan", reference_normals_per_scan, "", "fit each key scan's line normals on its own points before stacking");
+    v.Field("reference_normal_span_m", reference_normal_span_m, "m", "per-scan normals: smallest span of a normal's neighbourhood; 0 = normal_neighbors points");
     v.Field("guess_speed_mps_max", guess_speed_mps_max, "m/s", "bound of the constant-velocity guess (no odometry); 0 = none");
     v.Field("key_distance_m", key_distance_m, "m", "motion from the last key scan that makes a key scan");
     v.Field("key_yaw_rad", key_yaw_rad, "rad", "rotation from the last key scan that makes a key scan");
@@ -248,6 +257,7 @@ class Slam2d {
   struct KeyScan {
     Pose2 T_front_base;
     PointCloud2 cloud_base;
+    ScanLines lines_base;  // its own line normals (reference_normals_per_scan), else empty
   };
   struct ScanRecord {
     TimeUs time_us = 0;

@@ -253,8 +253,8 @@ namespace {
 
 // A 360-beam scan with +-1 cm deterministic range noise (a hash of scan and beam, not a
 // generator), as a cloud.
-PointCloud2 NoisyCloud(const testing::World& world, const Pose2& T_world_sensor, int scan_index) {
-  LaserScan scan = testing::CastScan(world, T_world_sensor, 360);
+PointCloud2 NoisyCloud(const testing::World& world, const Pose2& T_world_sensor, int scan_index, int beams = 360) {
+  LaserScan scan = testing::CastScan(world, T_world_sensor, beams);
   for (std::size_t b = 0; b < scan.ranges_m.size(); ++b) {
     const std::uint32_t h = static_cast<std::uint32_t>(scan_index) * 2654435761u ^ static_cast<std::uint32_t>(b) * 40503u;
     scan.ranges_m[b] += (static_cast<float>((h >> 8) % 2000) / 1000.0f - 1.0f) * 0.01f;
@@ -295,6 +295,79 @@ TEST_CASE("On a dense noisy reference ICP dithers; a run settled below dither_st
   CHECK(failed_on == 0);   // and the rule accepts those runs
   CHECK(error_m_max < 0.01);
   CHECK(error_rad_max < 0.005);
+}
+
+TEST_CASE("A stack of one scan's own lines at the identity matches as the cloud does") {
+  ScanMatchParams params;
+  PointCloud2 reference = NoisyCloud(testing::LCorridor(), Pose2{0.5, -0.2, 0.3}, 7);
+  reference.points_m.insert(reference.points_m.begin() + 3, Eigen::Vector2d(std::nan(""), 1.0));
+  const ScanLines lines = FitScanLines(reference, params);
+  REQUIRE(lines.cloud.size() == reference.size() - 1);  // the NaN is dropped
+  const ScanReference from_parts(std::vector<PlacedScanLines>{{&lines, Pose2{}}}, params);
+  const ScanReference from_cloud(reference, params);
+  const Eigen::Matrix3d prior = Eigen::Vector3d(1e2, 1e2, 1e3).asDiagonal();
+  for (int i = 0; i < 4; ++i) {
+    const Pose2 truth{0.05 * i, -0.03 * i, 0.01 * i};
+    const PointCloud2 scan = NoisyCloud(testing::LCorridor(), Pose2{0.5, -0.2, 0.3} * truth, 20 + i);
+    const Pose2 guess{0.04 * i, 0.0, 0.0};
+    const Eigen::Matrix3d p = (i % 2 == 0) ? prior : Eigen::Matrix3d::Zero().eval();
+    const ScanMatchResult a = MatchScansWithPrior(from_parts, scan, guess, p, params);
+    const ScanMatchResult b = MatchScansWithPrior(from_cloud, scan, guess, p, params);
+    REQUIRE(a.ok());
+    CHECK(a.T_ref_scan.x_m == b.T_ref_scan.x_m);
+    CHECK(a.T_ref_scan.y_m == b.T_ref_scan.y_m);
+    CHECK(a.T_ref_scan.yaw_rad == b.T_ref_scan.yaw_rad);
+    CHECK(a.iterations == b.iterations);
+    CHECK(a.information == b.information);
+  }
+}
+
+// The front end's sampling bias (docs/notes-sim-slam.md, sessions 9-10): five noisy key scans
+// 2 cm apart in a featureless corridor, stacked. On the stack a wall point's 5 nearest are
+// the other scans' samples of nearly the same beams, within a few centimetres, and the 1 cm
+// range noise makes many fail the line test (point-to-point rows, which pull a scan onto the
+// samples); fitted on each scan's own beams, most of the walls are lines. Measured: 180
+// beams 8345 / 4957 lines of 8890 points, 360 beams 15897 / 8270 of 17703. (What this does
+// not show: matched without a prior, the scan is pulled back along the axis by either
+// reference, per scan -4.7 / -30 mm and stacked -6.4 / -5.5 mm at 180 / 360 beams, mean of
+// 10; the tilt of the noisy normals couples the axis in. Slam2d's gain is with its odometry
+// prior: slam2d_test's corridor.)
+TEST_CASE("Key scans stacked: normals fitted per scan see the corridor's walls as lines") {
+  const testing::World world = testing::StraightCorridor();
+  const ScanMatchParams params;
+  for (int beams : {180, 360}) {
+    int lines_stack = 0, lines_parts = 0, points = 0, matched = 0;
+    for (int c = 0; c < 10; ++c) {
+      std::vector<Pose2> keys;
+      for (int k = 0; k < 5; ++k) keys.push_back(Pose2{0.02 * k + 0.003 * c, 0.3, 0.0});
+      std::vector<ScanLines> lines;
+      PointCloud2 stack;
+      for (int k = 0; k < 5; ++k) {
+        const PointCloud2 cloud = NoisyCloud(world, keys[k], 100 * c + k, beams);
+        lines.push_back(FitScanLines(cloud, params));
+        AppendTransformed(cloud, Between(keys.back(), keys[k]), &stack);
+      }
+      for (const ScanLines& l : lines) {
+        for (const Eigen::Vector2d& n : l.normals) lines_parts += n.isZero(0.0) ? 0 : 1;
+        points += l.cloud.size();
+      }
+      const ScanLines stack_lines = FitScanLines(stack, params);
+      for (const Eigen::Vector2d& n : stack_lines.normals) lines_stack += n.isZero(0.0) ? 0 : 1;
+      // The stacked reference of parts matches: across the corridor and in yaw it is right.
+      std::vector<PlacedScanLines> parts;
+      for (int k = 0; k < 5; ++k) parts.push_back({&lines[k], Between(keys.back(), keys[k])});
+      const ScanReference from_parts(parts, params);
+      const Pose2 truth{0.015, 0.0, 0.0};
+      const PointCloud2 scan = NoisyCloud(world, keys.back() * truth, 100 * c + 50, beams);
+      const ScanMatchResult r = MatchScansWithPrior(from_parts, scan, Pose2{0.015, 0.02, 0.01}, Eigen::Matrix3d::Zero(), params);
+      if (r.ok() && std::abs(r.T_ref_scan.y_m) < 0.003 && std::abs(r.T_ref_scan.yaw_rad) < 0.002) ++matched;
+    }
+    INFO(beams << " beams: line normals per scan " << lines_parts << ", on the stack " << lines_stack << " of " << points
+               << "; matched across and in yaw " << matched << " of 10");
+    CHECK(lines_parts > 0.85 * points);
+    CHECK(lines_stack < 0.6 * points);
+    CHECK(matched == 10);
+  }
 }
 
 }  // namespace

@@ -397,3 +397,37 @@ TEST_CASE("slam2d: odometry edges stay weak when odometry's heading is poor") {
 
 }  // namespace
 }  // namespace adit::slam
+
+namespace adit::slam {
+namespace {
+
+// The front end's sampling bias (issue 4; docs/notes-sim-slam.md, sessions 9-10): with EXACT
+// odometry the featureless corridor must map 40 m as 40 m. On the stacked key scans a wall
+// point's 5 nearest are the other key scans' samples a few centimetres apart, the range noise
+// fails their line test, and the point-to-point rows pull each scan back onto the older key
+// scans' samples: 39.14-39.56 m, and the corridor's axis is flagged degenerate at only 1-5
+// scans, though it is degenerate at every one. With each key scan's normals fitted on its own
+// beams (reference_normals_per_scan): 39.74-40.00 m, flagged at 95-100 % of the scans.
+TEST_CASE("slam2d: exact odometry in a featureless corridor maps its true length with per-scan normals") {
+  for (double step_m : {0.02, 0.05, 0.1}) {
+    const int steps = static_cast<int>(std::lround(40.0 / step_m));
+    Slam2dParams stacked;
+    stacked.reference_normals_per_scan = false;
+    Slam2dParams per_scan;
+    per_scan.reference_normals_per_scan = true;
+    const CorridorRun before = RunCorridor(step_m, steps, true, 1.0, stacked);
+    const CorridorRun after = RunCorridor(step_m, steps, true, 1.0, per_scan);
+    INFO("step " << step_m << " m: stacked normals " << before.final_estimate.x_m << " m (y " << before.final_estimate.y_m
+                 << ", degenerate " << before.stats.degenerate << " of " << before.stats.scans << "), per scan "
+                 << after.final_estimate.x_m << " m (y " << after.final_estimate.y_m << ", degenerate "
+                 << after.stats.degenerate << ")");
+    CHECK(before.final_estimate.x_m < 39.6);  // the bias is there without the change
+    CHECK(std::abs(after.final_estimate.x_m - 40.0) < 0.3);
+    CHECK(after.stats.degenerate > 0.9 * static_cast<double>(after.stats.scans));
+    CHECK(std::abs(after.final_estimate.y_m) < 0.03);
+    CHECK(std::abs(after.final_estimate.yaw_rad) < 0.003);
+  }
+}
+
+}  // namespace
+}  // namespace adit::slam
