@@ -370,5 +370,41 @@ TEST_CASE("Key scans stacked: normals fitted per scan see the corridor's walls a
   }
 }
 
+// FitScanLines' span_m_min: on a 360-beam scan the 5 nearest beams near the laser span ~4 cm,
+// the 1 cm noise tilts their normal by up to ~0.2 rad, the tilt couples the corridor's axis
+// into the rows, and the match (no prior) is pulled back along it: -30 mm mean over 10 cases
+// with 5 neighbours. Grown to span 0.2 m: -6.5 mm, and the axis flagged degenerate in 7 of 10
+// (0 before). Measured 0.05 m: -35 mm, 0.1 m: -12 mm. (In Slam2d it cost fr079 and the
+// no_odometry log: docs/notes-sim-slam.md, session 10, so it is off there.)
+TEST_CASE("Per-scan normals over a longer span: a dense scan's corridor is less pulled along its axis") {
+  const testing::World world = testing::StraightCorridor();
+  const ScanMatchParams params;
+  double along_m[2] = {0.0, 0.0};
+  int degenerate[2] = {0, 0};
+  const double spans_m[2] = {0.0, 0.2};
+  for (int v = 0; v < 2; ++v) {
+    for (int c = 0; c < 10; ++c) {
+      std::vector<Pose2> keys;
+      for (int k = 0; k < 5; ++k) keys.push_back(Pose2{0.02 * k + 0.003 * c, 0.3, 0.0});
+      std::vector<ScanLines> lines;
+      for (int k = 0; k < 5; ++k) lines.push_back(FitScanLines(NoisyCloud(world, keys[k], 100 * c + k, 360), params, spans_m[v]));
+      std::vector<PlacedScanLines> parts;
+      for (int k = 0; k < 5; ++k) parts.push_back({&lines[k], Between(keys.back(), keys[k])});
+      const ScanReference reference(parts, params);
+      const Pose2 truth{0.015, 0.0, 0.0};
+      const PointCloud2 scan = NoisyCloud(world, keys.back() * truth, 100 * c + 50, 360);
+      const ScanMatchResult r = MatchScansWithPrior(reference, scan, truth, Eigen::Matrix3d::Zero(), params);
+      REQUIRE(r.ok());
+      along_m[v] += (r.T_ref_scan.x_m - truth.x_m) / 10.0;
+      degenerate[v] += r.degenerate ? 1 : 0;
+    }
+  }
+  INFO("mean along-axis error: 5 neighbours " << along_m[0] << " m (degenerate " << degenerate[0]
+                                              << " of 10), span 0.2 m " << along_m[1] << " m (" << degenerate[1] << ")");
+  CHECK(along_m[0] < -0.02);
+  CHECK(std::abs(along_m[1]) < 0.01);
+  CHECK(degenerate[1] > degenerate[0]);
+}
+
 }  // namespace
 }  // namespace adit
