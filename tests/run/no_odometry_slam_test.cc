@@ -76,13 +76,17 @@ TEST_CASE("laser-only SLAM on no_odometry's log does not run away along the drif
   INFO("ATE aligned: unbounded " << unbounded.ate_aligned_m << " m (" << unbounded.local_maps
                                  << " local maps), bounded " << bounded.ate_aligned_m << " m ("
                                  << bounded.local_maps << " local maps); truth path 79 m");
-  // The case is what it claims: unbounded, the estimate runs away (measured 74.8 m, 94 maps).
+  // The case is what it claims: unbounded, the estimate runs away (measured 74.8 m, 94 maps
+  // of 5 m; with session 10's 2.5 m maps 88.0 m, 285 maps).
   CHECK(unbounded.ate_aligned_m > 40.0);
-  CHECK(unbounded.local_maps > 60);
-  // Bounded: measured 9.2 m and 23 local maps (115 m of path for 79). A miss against the
+  // Local maps stand for path length: 5 m each before session 10, 2.5 m since.
+  const double map_m = slam::Slam2dParams{}.local_map_distance_m;
+  CHECK(static_cast<double>(unbounded.local_maps) * map_m > 300.0);
+  // Bounded: measured 9.2 m and 23 local maps of 5 m (115 m of path for 79); with 2.5 m maps
+  // 8.24 m and 45 maps (112 m). A miss against the
   // issue's 0.2 m, held here as a bound against the runaway coming back.
   CHECK(bounded.ate_aligned_m < 15.0);
-  CHECK(bounded.local_maps < 30);
+  CHECK(static_cast<double>(bounded.local_maps) * map_m < 150.0);
 }
 
 }  // namespace adit::run
