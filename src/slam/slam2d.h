@@ -116,7 +116,8 @@ struct Slam2dParams {
   // docs/notes-slam-accuracy.md, session 9): fr-clinic 1.53 / 0.77 / 0.67 / 0.64 m at
   // 1 / 0.5 / 0.35 / 0.25, the other three logs within 2 % of no odometry edges at 0.35.
   // With 2.5 m maps (session 10) more, shorter links pass more of the chain's heading error
-  // on: fr-clinic 0.649 / 0.394 / 0.133 / 0.147 / 0.153 m at 0.35 / 0.25 / 0.22 / 0.18 / 0.15;
+  // on: fr-clinic 0.649 / 0.394 m at 0.35 / 0.25 (3 candidates), 0.133 / 0.153 / 0.153 m at
+  // 0.22 / 0.18 / 0.15 (2 candidates);
   // the floor does not bind on Intel, fr079, mit-csail (identical outputs at 0.18 and 0.35).
   double odometry_edge_scale = 0.22;          // sigma multiple of the measured spread (0.35 with 5 m maps)
   // Heading only by default: odometry's translation error between two anchors is mostly its
