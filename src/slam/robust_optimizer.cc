@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "base/check.h"
 
@@ -40,14 +41,22 @@ bool RobustParams::IsValid(std::string* why) const {
   if (reweightings_max < 1 || reweightings_max > 1000) return fail("reweightings_max must be in 1..1000");
   if (!(scale_tolerance > 0 && scale_tolerance < 1)) return fail("scale_tolerance must be in (0, 1)");
   if (!(accept_chi2 > 0 && std::isfinite(accept_chi2))) return fail("accept_chi2 must be finite and > 0");
+  if (!(information_scale_max >= 1.0 && std::isfinite(information_scale_max))) {
+    return fail("information_scale_max must be finite and >= 1");
+  }
+  if (calibration_redundancy_min < 0) return fail("calibration_redundancy_min must be >= 0");
+  if (!(calibration_ratio_min >= 1.0 && std::isfinite(calibration_ratio_min))) {
+    return fail("calibration_ratio_min must be finite and >= 1");
+  }
   return true;
 }
 
 bool IsLoopEdge(const GraphEdge& edge) { return std::llabs(edge.to - edge.from) != 1; }  // step 1
 
-Outcome<RobustResult> OptimizeRobust(const PoseGraph& graph, const OptimizerParams& optimizer,
-                                     const RobustParams& params) {
-  ADIT_CHECK(params.IsValid(nullptr));
+namespace {
+
+// Steps 2-5 on `graph` (its information as given).
+Outcome<RobustResult> DcsPass(const PoseGraph& graph, const OptimizerParams& optimizer, const RobustParams& params) {
   Outcome<OptimizeResult> run = OptimizePoseGraph(graph, optimizer);  // step 2
   if (!run.ok()) return run.error();
   RobustResult result;
@@ -73,6 +82,50 @@ Outcome<RobustResult> OptimizeRobust(const PoseGraph& graph, const OptimizerPara
     result.loops_accepted += result.loop_accepted[i] ? 1 : 0;
   }
   return result;
+}
+
+// Step 6's ratio redundancy / chi2 at the final poses of `pass`, over the odometry and the
+// accepted loops that stay consistent at the largest scale (information_scale_max x chi2_e
+// <= accept_chi2): a false group the first pass accepted under the pessimistic information
+// would otherwise lower the ratio by its own chi2 and hide the miscalibration that let it
+// in. 0 when the redundancy is below the minimum.
+double VarianceFactorRatio(const PoseGraph& graph, const RobustResult& pass, const RobustParams& params) {
+  PoseGraph at = graph;
+  at.vertices = pass.optimized.graph.vertices;
+  double chi2 = 0.0;
+  std::int64_t constraints = 0;
+  for (std::size_t i = 0; i < graph.edges.size(); ++i) {
+    if (!pass.loop_accepted[i]) continue;
+    const double chi2_e = EdgeChi2(at, graph.edges[i]);
+    if (IsLoopEdge(graph.edges[i]) && params.information_scale_max * chi2_e > params.accept_chi2) continue;
+    chi2 += chi2_e;
+    ++constraints;
+  }
+  const std::int64_t redundancy = 3 * (constraints - (static_cast<std::int64_t>(graph.vertices.size()) - 1));
+  if (redundancy <= 0 || redundancy < params.calibration_redundancy_min) return 0.0;
+  return chi2 > 0.0 ? static_cast<double>(redundancy) / chi2 : std::numeric_limits<double>::infinity();
+}
+
+}  // namespace
+
+Outcome<RobustResult> OptimizeRobust(const PoseGraph& graph, const OptimizerParams& optimizer,
+                                     const RobustParams& params) {
+  ADIT_CHECK(params.IsValid(nullptr));
+  Outcome<RobustResult> first = DcsPass(graph, optimizer, params);
+  if (!first.ok() || params.information_scale_max <= 1.0) return first;
+  const double ratio = VarianceFactorRatio(graph, first.value(), params);  // step 6
+  first.value().variance_factor_ratio = ratio;
+  if (!(ratio >= params.calibration_ratio_min)) return first;
+  const double scale = std::min(ratio, params.information_scale_max);
+  PoseGraph scaled = graph;  // the input's initial poses
+  for (GraphEdge& edge : scaled.edges) edge.information *= scale;
+  Outcome<RobustResult> second = DcsPass(scaled, optimizer, params);
+  if (!second.ok()) return second;
+  second.value().information_scale = scale;
+  second.value().variance_factor_ratio = ratio;
+  second.value().passes = 2;
+  second.value().reweightings += first.value().reweightings;
+  return second;
 }
 
 }  // namespace adit::slam

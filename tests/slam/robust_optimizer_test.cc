@@ -4,6 +4,8 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <vector>
 
 #include "graph_test_util.h"
@@ -95,6 +97,184 @@ TEST_CASE("robust params are validated") {
   params.phi = 0.0;
   CHECK_FALSE(params.IsValid(&why));
   CHECK(why == "phi must be finite and > 0");
+  params = RobustParams{};
+  params.information_scale_max = 0.5;
+  CHECK_FALSE(params.IsValid(&why));
+  CHECK(why == "information_scale_max must be finite and >= 1");
+  params = RobustParams{};
+  params.calibration_ratio_min = 0.0;
+  CHECK_FALSE(params.IsValid(&why));
 }
 
+}  // namespace adit::slam
+
+namespace adit::slam {
+namespace {
+
+// A deterministic pseudo-Gaussian (sum of 12 uniforms from a 64-bit LCG, minus 6): the test
+// owns its noise, the same on every platform.
+struct Noise {
+  std::uint64_t state;
+  double Uniform() {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(state >> 11) * (1.0 / 9007199254740992.0);
+  }
+  double Gaussian(double sigma) {
+    double sum = -6.0;
+    for (int k = 0; k < 12; ++k) sum += Uniform();
+    return sigma * sum;
+  }
+};
+
+Matrix3 DiagonalInformation(double sigma_xy, double sigma_yaw) {
+  Matrix3 information = Matrix3::Zero();
+  information(0, 0) = information(1, 1) = 1.0 / (sigma_xy * sigma_xy);
+  information(2, 2) = 1.0 / (sigma_yaw * sigma_yaw);
+  return information;
+}
+
+// `laps` laps of a 10 m x 10 m square, one pose per metre (40 per lap), odometry and loops
+// (every pose of laps 2.. against the same place on lap 1) measured with noise sigma_xy /
+// sigma_yaw, their information claiming `inflation` times those sigmas (the covariances are
+// inflation^2 too large). Then a Vertigo-style group of `group` false loops (i + k -> j + k,
+// each measuring a small random pose) between two far apart places of the last lap and lap 1.
+struct Pessimistic {
+  PoseGraph graph;
+  std::vector<GraphPose> truth;
+  std::vector<bool> is_false;  // per edge
+};
+
+Pessimistic MakePessimistic(int laps, double inflation, int group, int group_from, double shift_m, int gap) {
+  Pessimistic p;
+  constexpr double kSigmaXy = 0.01, kSigmaYaw = 0.002;
+  Noise noise{12345};
+  GraphPose pose;
+  const int n = 40 * laps;
+  for (int k = 0; k < n; ++k) {
+    p.truth.push_back(pose);
+    pose.x_m += std::cos(pose.yaw_rad);
+    pose.y_m += std::sin(pose.yaw_rad);
+    if ((k + 1) % 10 == 0) pose.yaw_rad = std::remainder(pose.yaw_rad + 1.5707963267948966, 2.0 * 3.14159265358979323846);
+  }
+  const Matrix3 information = DiagonalInformation(inflation * kSigmaXy, inflation * kSigmaYaw);
+  const auto measured = [&](int a, int b) {
+    GraphEdge edge;
+    edge.from = a;
+    edge.to = b;
+    edge.T_a_b = testing::Relative(p.truth[a], p.truth[b]);
+    edge.T_a_b.x_m += noise.Gaussian(kSigmaXy);
+    edge.T_a_b.y_m += noise.Gaussian(kSigmaXy);
+    edge.T_a_b.yaw_rad += noise.Gaussian(kSigmaYaw);
+    edge.information = information;
+    p.graph.edges.push_back(edge);
+    p.is_false.push_back(false);
+  };
+  for (int k = 0; k + 1 < n; ++k) measured(k, k + 1);
+  for (int k = 40; k < n; ++k) {
+    if (k >= group_from - gap && k < group_from + group + gap) continue;
+    measured(k, k % 40);
+  }
+  for (int k = 0; k < group; ++k) {
+    GraphEdge edge;
+    edge.from = group_from + k;
+    edge.to = (group_from + k) % 40;
+    edge.T_a_b = testing::Relative(p.truth[edge.from], p.truth[edge.to]);
+    edge.T_a_b.x_m += shift_m;
+    edge.information = information;
+    p.graph.edges.push_back(edge);
+    p.is_false.push_back(true);
+  }
+  // The initial guess: dead reckoning of the odometry.
+  GraphPose at;
+  for (int k = 0; k < n; ++k) {
+    p.graph.vertices.push_back(GraphVertex{k, at});
+    if (k + 1 < n) {
+      const GraphPose& d = p.graph.edges[k].T_a_b;
+      const double c = std::cos(at.yaw_rad), s = std::sin(at.yaw_rad);
+      at = GraphPose{at.x_m + c * d.x_m - s * d.y_m, at.y_m + s * d.x_m + c * d.y_m, at.yaw_rad + d.yaw_rad};
+    }
+  }
+  p.graph.has_initial_poses = true;
+  return p;
+}
+
+struct Counts {
+  int false_accepted = 0, true_accepted = 0, true_loops = 0;
+};
+Counts Count(const Pessimistic& p, const RobustResult& r) {
+  Counts c;
+  for (std::size_t i = 0; i < p.graph.edges.size(); ++i) {
+    if (!IsLoopEdge(p.graph.edges[i])) continue;
+    if (p.is_false[i]) {
+      c.false_accepted += r.loop_accepted[i] ? 1 : 0;
+    } else {
+      ++c.true_loops;
+      c.true_accepted += r.loop_accepted[i] ? 1 : 0;
+    }
+  }
+  return c;
+}
+
+TEST_CASE("the calibration recovers a known inflation of the covariances") {
+  // No false loop: 3 laps, 119 odometry edges and 80 loops (redundancy 240), every sigma
+  // claimed 5 times too large, so redundancy / chi2 should be near 25 (a little lower: the
+  // accepted set is the consistent subset).
+  const Pessimistic p = MakePessimistic(3, 5.0, 0, 85, 0.0, 0);
+  RobustParams params;
+  params.information_scale_max = 100.0;
+  params.calibration_redundancy_min = 200;
+  auto r = OptimizeRobust(p.graph, OptimizerParams{}, params);
+  REQUIRE(r.ok());
+  CHECK(r.value().passes == 2);
+  CHECK(r.value().information_scale > 18.0);
+  CHECK(r.value().information_scale < 32.0);
+  // (The second pass then has about the true covariances, where DCS with phi = 1 rejects a
+  // few true loops, 72 of 80 here: hence the cap of 4 by default.)
+  // Claimed sigmas equal to the noise: the ratio is ~1, below the minimum of 10, no second pass.
+  const Pessimistic honest = MakePessimistic(3, 1.0, 0, 85, 0.0, 0);
+  auto h = OptimizeRobust(honest.graph, OptimizerParams{}, params);
+  REQUIRE(h.ok());
+  CHECK(h.value().passes == 1);
+  CHECK(h.value().information_scale == 1.0);
+  CHECK(h.value().variance_factor_ratio < 3.0);
+  // Below the redundancy minimum nothing is estimated.
+  params.calibration_redundancy_min = 300;
+  auto low = OptimizeRobust(p.graph, OptimizerParams{}, params);
+  REQUIRE(low.ok());
+  CHECK(low.value().passes == 1);
+  CHECK(low.value().variance_factor_ratio == 0.0);
+}
+
+TEST_CASE("a false group accepted under pessimistic covariances is rejected once calibrated") {
+  // Six false loops on lap 3 (poses 85-90 against 5-10, each aliased by 0.3 m, the true
+  // loops of those poses left out) with every sigma claimed 5 times too large: bending lap 3
+  // by 0.3 m costs the odometry little chi2, so DCS with the file's information accepts the
+  // group. The first pass's consistent edges say the covariances are pessimistic (ratio
+  // above 10, so the cap of 4 applies); the second pass rejects it. Without the trimming of
+  // step 6 the group's own chi2 would bring the ratio below 10 (6.2 at the time of writing).
+  const Pessimistic p = MakePessimistic(3, 5.0, 6, 85, 0.3, 0);
+  RobustParams off;
+  off.information_scale_max = 1.0;
+  auto uncalibrated = OptimizeRobust(p.graph, OptimizerParams{}, off);
+  REQUIRE(uncalibrated.ok());
+  CHECK(Count(p, uncalibrated.value()).false_accepted >= 3);
+  RobustParams on;
+  on.calibration_redundancy_min = 200;  // the case has 74 true loops: 222
+  auto calibrated = OptimizeRobust(p.graph, OptimizerParams{}, on);
+  REQUIRE(calibrated.ok());
+  CHECK(calibrated.value().passes == 2);
+  CHECK(calibrated.value().information_scale == on.information_scale_max);
+  const Counts c = Count(p, calibrated.value());
+  CHECK(c.false_accepted == 0);
+  CHECK(c.true_accepted == c.true_loops);
+  CHECK(PositionRms(calibrated.value().optimized.graph, p.truth) <
+        PositionRms(uncalibrated.value().optimized.graph, p.truth));
+  // The default minimum redundancy (300) is not reached here: no calibration.
+  auto defaults = OptimizeRobust(p.graph, OptimizerParams{}, RobustParams{});
+  REQUIRE(defaults.ok());
+  CHECK(defaults.value().passes == 1);
+  CHECK(Count(p, defaults.value()).false_accepted == Count(p, uncalibrated.value()).false_accepted);
+}
+
+}  // namespace
 }  // namespace adit::slam
