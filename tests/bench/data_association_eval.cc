@@ -16,9 +16,11 @@
 // --warm-iterations=N (LM iterations per re-solve), --gate-scale=X, --window=N,
 // --null-log-prob=X, --revision-chi2=X (0: no step 4), --no-readmit (no step 5),
 // --information-scale-max=X (1: no calibration); --dcs-information-scale=X multiplies every
-// edge's information for DCS; --diagnose (Manhattan): the accepted false loops' chi2 and the
+// edge's information for DCS; --dcs-information-scale-max=X is DCS's calibration cap (1: none); --diagnose (Manhattan): the accepted false loops' chi2 and the
 // map without them; --true-only (B25b): only the true-labelled loops, and least squares on
-// them.)
+// them; --labels (B25b): the GPS truth's own noise against the odometry and the labelled
+// loops binned by their GPS error, with what each method accepted; --label-m=X,
+// --label-deg=X: the true label's thresholds, 2 m and 20 deg by default.)
 // Wall times are printed for information (steady clock; this is a tool, not the core).
 #include <algorithm>
 #include <chrono>
@@ -102,12 +104,13 @@ struct Verdict {
   std::string note;
 };
 
-Verdict RunDcs(const PoseGraph& input, const OptimizerParams& optimizer, double information_scale) {
+Verdict RunDcs(const PoseGraph& input, const OptimizerParams& optimizer, double information_scale,
+               const RobustParams& params) {
   const auto start = std::chrono::steady_clock::now();
   Verdict verdict;
   PoseGraph graph = input;  // --dcs-information-scale: every edge's information times it
   for (GraphEdge& edge : graph.edges) edge.information *= information_scale;
-  auto robust = OptimizeRobust(graph, optimizer, RobustParams{});
+  auto robust = OptimizeRobust(graph, optimizer, params);
   verdict.seconds = Seconds(start);
   if (!robust.ok()) {
     verdict.note = "failed: " + robust.error().message;
@@ -115,7 +118,11 @@ Verdict RunDcs(const PoseGraph& input, const OptimizerParams& optimizer, double 
   }
   verdict.accepted = robust.value().loop_accepted;
   verdict.poses = Poses(robust.value().optimized.graph);
-  verdict.note = std::to_string(robust.value().reweightings) + " reweightings";
+  char calibration[96];
+  std::snprintf(calibration, sizeof calibration, ", ratio %.1f, scale %.1f", robust.value().variance_factor_ratio,
+                robust.value().information_scale);
+  verdict.note = std::to_string(robust.value().reweightings) + " reweightings, " +
+                 std::to_string(robust.value().passes) + " pass" + (robust.value().passes > 1 ? "es" : "") + calibration;
   return verdict;
 }
 
@@ -217,6 +224,9 @@ struct Options {
   bool random = true;
   bool grouped = true;
   double dcs_information_scale = 1.0;  // --dcs-information-scale=X
+  RobustParams robust;                 // --dcs-information-scale-max=X (1: no calibration)
+  double loop_information_scale = 1.0;  // --loop-information-scale=X (rrr): every loop edge's information times X
+  bool labels = false;     // --labels (rrr, B25b): the truth's noise and the labelled loops' GPS errors
   bool true_only = false;  // --true-only (rrr, B25b): keep only the loops labelled true (the labels' cap on recall)
   bool diagnose = false;  // --diagnose: the accepted false loops' chi2 and the map without them
 };
@@ -301,7 +311,7 @@ int Manhattan(const Options& options, std::uint64_t seed, const std::vector<int>
         if (options.diagnose) Diagnose(spoilt, is_true, lazy, truth, has_truth);
       }
       if (options.dcs) {
-        const Verdict dcs = RunDcs(spoilt, DcsOptimizer(), options.dcs_information_scale);
+        const Verdict dcs = RunDcs(spoilt, DcsOptimizer(), options.dcs_information_scale, options.robust);
         Row(name, "DCS", spoilt, is_true, dcs, dcs.poses.empty() ? NAN : AlignedRms(dcs.poses, truth, has_truth));
       }
     }
@@ -373,6 +383,21 @@ bool B25bTruth(std::size_t vertices, std::vector<GraphPose>* truth, std::vector<
 
 // A loop edge is true when the GPS relative pose of its two vertices is within 2 m and
 // 20 deg of its measurement (GPS noise is metres; aliased places are tens of metres off).
+double g_label_m = 2.0, g_label_deg = 20.0;  // --label-m=X, --label-deg=X
+
+// The GPS relative pose's error against the measurement: position (m), |yaw| (rad), and its
+// chi2 under the edge's own information.
+struct GpsError {
+  double position_m = 0.0, yaw_rad = 0.0, chi2 = 0.0;
+};
+GpsError ErrorAgainstGps(const GraphEdge& e, const std::vector<GraphPose>& truth) {
+  const Pose2 a{truth[e.from].x_m, truth[e.from].y_m, truth[e.from].yaw_rad};
+  const Pose2 b{truth[e.to].x_m, truth[e.to].y_m, truth[e.to].yaw_rad};
+  const Pose2 relative = Between(a, b);
+  const Vector3 d{relative.x_m - e.T_a_b.x_m, relative.y_m - e.T_a_b.y_m, WrapAngle(relative.yaw_rad - e.T_a_b.yaw_rad)};
+  return GpsError{std::hypot(d.x(), d.y()), std::fabs(d.z()), d.dot(e.information * d)};
+}
+
 std::vector<int> LabelLoops(const PoseGraph& graph, const std::vector<GraphPose>& truth,
                             const std::vector<bool>& has_truth) {
   std::vector<int> is_true(graph.edges.size(), -1);
@@ -384,9 +409,75 @@ std::vector<int> LabelLoops(const PoseGraph& graph, const std::vector<GraphPose>
     const Pose2 relative = Between(a, b);
     const double dx = relative.x_m - e.T_a_b.x_m, dy = relative.y_m - e.T_a_b.y_m;
     const double dyaw = WrapAngle(relative.yaw_rad - e.T_a_b.yaw_rad);
-    is_true[i] = std::hypot(dx, dy) <= 2.0 && std::fabs(dyaw) <= 20.0 * kPi / 180.0 ? 1 : 0;
+    is_true[i] = std::hypot(dx, dy) <= g_label_m && std::fabs(dyaw) <= g_label_deg * kPi / 180.0 ? 1 : 0;
   }
   return is_true;
+}
+
+double Quantile(std::vector<double> v, double q) {
+  if (v.empty()) return NAN;
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1) + 0.5)];
+}
+
+// --labels (B25b): how good is the truth, and how far off are the labelled-true loops?
+// (1) the odometry edges against the GPS (the truth's own noise at 5 Hz) and 25-step
+// odometry compositions against it; (2) the loops labelled true binned by their GPS
+// position error, with their chi2 against the GPS under their own information and how many
+// each method accepted.
+void LabelReport(const PoseGraph& graph, const std::vector<int>& is_true, const std::vector<GraphPose>& truth,
+                 const std::vector<bool>& has_truth, const std::vector<std::pair<std::string, const Verdict*>>& verdicts) {
+  std::vector<double> odometry_m, odometry_chi2, span_m;
+  for (std::size_t i = 0; i < graph.edges.size(); ++i) {
+    const GraphEdge& e = graph.edges[i];
+    if (IsLoopEdge(e) || !has_truth[e.from] || !has_truth[e.to]) continue;
+    const GpsError g = ErrorAgainstGps(e, truth);
+    odometry_m.push_back(g.position_m);
+    odometry_chi2.push_back(g.chi2);
+  }
+  // 25 consecutive odometry edges composed (5 s at 5 Hz) against the GPS.
+  for (std::size_t v = 0; v + 25 < graph.vertices.size(); v += 25) {
+    Pose2 composed{0, 0, 0};
+    bool ok = has_truth[v] && has_truth[v + 25];
+    for (std::size_t i = 0; i < graph.edges.size() && ok; ++i) {
+      const GraphEdge& e = graph.edges[i];
+      if (IsLoopEdge(e) || e.from < static_cast<std::int64_t>(v) || e.to > static_cast<std::int64_t>(v + 25) || e.to != e.from + 1) continue;
+      composed = composed * Pose2{e.T_a_b.x_m, e.T_a_b.y_m, e.T_a_b.yaw_rad};
+    }
+    if (!ok) continue;
+    const Pose2 a{truth[v].x_m, truth[v].y_m, truth[v].yaw_rad};
+    const Pose2 b{truth[v + 25].x_m, truth[v + 25].y_m, truth[v + 25].yaw_rad};
+    const Pose2 relative = Between(a, b);
+    span_m.push_back(std::hypot(relative.x_m - composed.x_m, relative.y_m - composed.y_m));
+  }
+  std::fprintf(stderr, "labels: odometry vs GPS per edge: position error median %.3f m, 90 %% %.3f m; chi2 median %.1f, 90 %% %.1f (%zu edges); 25-step spans: median %.3f m, 90 %% %.3f m (%zu)\n",
+               Quantile(odometry_m, 0.5), Quantile(odometry_m, 0.9), Quantile(odometry_chi2, 0.5), Quantile(odometry_chi2, 0.9),
+               odometry_m.size(), Quantile(span_m, 0.5), Quantile(span_m, 0.9), span_m.size());
+  const double edges_m[] = {0.0, 0.1, 0.2, 0.3, 0.5, 1.0, 2.0, 1e9};
+  std::fprintf(stderr, "labels: GPS error (m) | loops true | false | GPS chi2 median | yaw median (deg)");
+  for (const auto& v : verdicts) std::fprintf(stderr, " | %s accepted", v.first.c_str());
+  std::fprintf(stderr, "\n");
+  for (int b = 0; b + 1 < 8; ++b) {
+    long long t = 0, f = 0;
+    std::vector<long long> accepted(verdicts.size(), 0);
+    std::vector<double> chi2, yaw;
+    for (std::size_t i = 0; i < graph.edges.size(); ++i) {
+      const GraphEdge& e = graph.edges[i];
+      if (!IsLoopEdge(e) || is_true[i] < 0) continue;
+      const GpsError g = ErrorAgainstGps(e, truth);
+      if (!(g.position_m >= edges_m[b] && g.position_m < edges_m[b + 1])) continue;
+      (is_true[i] == 1 ? t : f) += 1;
+      chi2.push_back(g.chi2);
+      yaw.push_back(g.yaw_rad * 180.0 / kPi);
+      for (std::size_t k = 0; k < verdicts.size(); ++k) {
+        if (!verdicts[k].second->accepted.empty() && verdicts[k].second->accepted[i]) ++accepted[k];
+      }
+    }
+    std::fprintf(stderr, "labels: [%.1f, %.1f) | %lld | %lld | %.1f | %.2f", edges_m[b], std::min(edges_m[b + 1], 99.0), t, f,
+                 Quantile(chi2, 0.5), Quantile(yaw, 0.5));
+    for (const long long a : accepted) std::fprintf(stderr, " | %lld", a);
+    std::fprintf(stderr, "\n");
+  }
 }
 
 int Rrr(const Options& options, std::vector<std::string> files) {
@@ -407,6 +498,11 @@ int Rrr(const Options& options, std::vector<std::string> files) {
     const bool b25b = file.rfind("B25b", 0) == 0 && B25bTruth(graph.value().vertices.size(), &truth, &has_truth);
     std::vector<int> is_true = b25b ? LabelLoops(graph.value(), truth, has_truth)
                                     : std::vector<int>(graph.value().edges.size(), -1);
+    if (options.loop_information_scale != 1.0) {  // --loop-information-scale: the loops' information only
+      for (GraphEdge& e : graph.value().edges) {
+        if (IsLoopEdge(e)) e.information *= options.loop_information_scale;
+      }
+    }
     if (b25b && options.true_only) {  // the oracle's input: odometry and the true-labelled loops
       PoseGraph kept = graph.value();
       kept.edges.clear();
@@ -442,15 +538,22 @@ int Rrr(const Options& options, std::vector<std::string> files) {
     }
     if (dropped > 0) std::fprintf(stderr, "%s: %d self-loop edges dropped\n", file.c_str(), dropped);
     const std::string name = file.substr(file.find('/') + 1);
+    Verdict lazy, dcs;
     if (options.lazy) {
-      const Verdict lazy = RunLazy(graph.value(), options.tree);
+      lazy = RunLazy(graph.value(), options.tree);
       Row(name, "lazy tree", graph.value(), is_true, lazy,
           b25b && !lazy.poses.empty() ? AlignedRms(lazy.poses, truth, has_truth) : NAN);
     }
     if (options.dcs) {
-      const Verdict dcs = RunDcs(graph.value(), DcsOptimizer(), options.dcs_information_scale);
+      dcs = RunDcs(graph.value(), DcsOptimizer(), options.dcs_information_scale, options.robust);
       Row(name, "DCS", graph.value(), is_true, dcs,
           b25b && !dcs.poses.empty() ? AlignedRms(dcs.poses, truth, has_truth) : NAN);
+    }
+    if (b25b && options.labels) {
+      std::vector<std::pair<std::string, const Verdict*>> verdicts;
+      if (options.lazy) verdicts.emplace_back("lazy", &lazy);
+      if (options.dcs) verdicts.emplace_back("DCS", &dcs);
+      LabelReport(graph.value(), is_true, truth, has_truth, verdicts);
     }
   }
   return 0;
@@ -481,6 +584,16 @@ int main(int argc, char** argv) {
       options.tree.gate_scale = std::atof(arg.c_str() + 13);
     } else if (arg.rfind("--information-scale-max=", 0) == 0) {
       options.tree.information_scale_max = std::atof(arg.c_str() + 24);
+    } else if (arg.rfind("--loop-information-scale=", 0) == 0) {
+      options.loop_information_scale = std::atof(arg.c_str() + 25);
+    } else if (arg == "--labels") {
+      options.labels = true;
+    } else if (arg.rfind("--label-m=", 0) == 0) {
+      g_label_m = std::atof(arg.c_str() + 10);
+    } else if (arg.rfind("--label-deg=", 0) == 0) {
+      g_label_deg = std::atof(arg.c_str() + 12);
+    } else if (arg.rfind("--dcs-information-scale-max=", 0) == 0) {
+      options.robust.information_scale_max = std::atof(arg.c_str() + 28);
     } else if (arg.rfind("--dcs-information-scale=", 0) == 0) {
       options.dcs_information_scale = std::atof(arg.c_str() + 24);
     } else if (arg == "--no-readmit") {
@@ -511,6 +624,6 @@ int main(int argc, char** argv) {
   if (mode == "rrr") return Rrr(options, std::vector<std::string>(args.begin() + 1, args.end()));
   std::fprintf(stderr,
                "usage: data_association_eval [OPTIONS] manhattan [SEED [COUNT...]] | [OPTIONS] rrr [FILE...]\n"
-               "options: --lazy | --dcs, --random | --grouped, --diagnose, --true-only, --warm-iterations=N, --gate-scale=X, --window=N,\n         --null-log-prob=X, --revision-chi2=X (0: no revision of committed decisions),\n         --information-scale-max=X (1: no calibration), --no-readmit,\n         --dcs-information-scale=X\n");
+               "options: --lazy | --dcs, --random | --grouped, --diagnose, --true-only, --warm-iterations=N, --gate-scale=X, --window=N,\n         --null-log-prob=X, --revision-chi2=X (0: no revision of committed decisions),\n         --information-scale-max=X (1: no calibration), --no-readmit,\n         --dcs-information-scale=X, --dcs-information-scale-max=X (1: DCS without calibration),\n         --loop-information-scale=X (rrr: loop edges' information times X), --labels, --label-m=X, --label-deg=X (B25b's true label: GPS within X m and X deg; 2, 20)\n");
   return 2;
 }
