@@ -14,10 +14,13 @@
 //   5. A loop closure is accepted when, at the final poses, its unscaled chi2_e is at most
 //      accept_chi2 (default: the 99 % quantile of chi2 with 3 degrees of freedom).
 //   6. Calibration of the information scale (as the lazy tree's, slam/data_association_tree.h):
-//      at the end of 2-5, the odometry and the accepted loops give the a posteriori variance
-//      factor chi2 / redundancy (redundancy = 3 x (those edges - (vertices - 1))). When the
-//      redundancy is at least calibration_redundancy_min and redundancy / chi2 at least
-//      calibration_ratio_min, the information is clearly pessimistic: every edge's
+//      at the end of 2-5, the odometry and the accepted loops that stay consistent at the
+//      cap (information_scale_max x chi2_e <= accept_chi2; a false group the pass accepted
+//      would otherwise raise chi2 and hide the miscalibration that let it in) give the a
+//      posteriori variance factor chi2 / redundancy (redundancy = 3 x (those edges -
+//      (vertices - 1))). When the redundancy is at least calibration_redundancy_min and
+//      redundancy / chi2 at least calibration_ratio_min, the information is clearly
+//      pessimistic: every edge's
 //      information is multiplied by k = min(redundancy / chi2, information_scale_max) and
 //      steps 2-5 run again on that graph from the input's initial poses (the first pass's
 //      poses may carry the bend a false group made cheaply under the pessimistic
@@ -71,7 +74,7 @@ struct RobustResult {
   std::int64_t loops = 0;
   std::int64_t loops_accepted = 0;
   double information_scale = 1.0;   // step 6's k (1: not calibrated)
-  double variance_factor_ratio = 0.0;  // redundancy / chi2 of the first pass's accepted set (0: redundancy too low)
+  double variance_factor_ratio = 0.0;  // step 6's redundancy / chi2 of the first pass (0: redundancy too low)
   std::int64_t passes = 1;          // 2 when step 6 re-ran steps 2-5
 };
 
