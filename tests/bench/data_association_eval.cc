@@ -24,7 +24,8 @@
 // --loop-information-scale=X (rrr): every loop's information times X; --wide-loops=C,W:
 // the tree's decisions as a two-component scale mixture, see RunLazy; --vce=N: DCS, the
 // variance components of odometry and loops on its accepted set (N iterations), DCS again
-// with them, see VarianceComponents.)
+// with them, see VarianceComponents; --vce-rounds=R repeats it; --vce-stop ends the rounds
+// once the accepted loops' variance factor at their current weight reaches 1.)
 // Wall times are printed for information (steady clock; this is a tool, not the core).
 #include <algorithm>
 #include <chrono>
@@ -117,8 +118,10 @@ struct Verdict {
 // variance factor is chi2_k / r_k with r_k = 3 m_k - tr(H^-1 H_k) its redundancy (H the
 // Gauss-Newton information, vertex 0 fixed); each group's information is divided by it and
 // the estimate repeated, `iterations` times. Returns the weights (odometry, loops).
-std::pair<double, double> VarianceComponents(PoseGraph graph, int iterations, std::string* log) {
+std::pair<double, double> VarianceComponents(PoseGraph graph, int iterations, std::string* log,
+                                            double* first_s2_loops) {
   double w_odometry = 1.0, w_loops = 1.0;
+  *first_s2_loops = 0.0;
   const auto n = static_cast<std::int64_t>(graph.vertices.size()) - 1;  // free vertices
   for (int it = 0; it < iterations; ++it) {
     PoseGraph weighted = graph;
@@ -185,6 +188,7 @@ std::pair<double, double> VarianceComponents(PoseGraph graph, int iterations, st
                   it, static_cast<long long>(loops), chi2_loops, r_loops, s2_loops, chi2_odometry, r_odometry, s2_odometry);
     *log += line;
     if (!(s2_loops > 0.0 && s2_odometry > 0.0 && r_loops > 0.0 && r_odometry > 0.0)) break;
+    if (it == 0) *first_s2_loops = s2_loops;
     w_loops /= s2_loops;
     w_odometry /= s2_odometry;
   }
@@ -193,6 +197,7 @@ std::pair<double, double> VarianceComponents(PoseGraph graph, int iterations, st
 
 int g_vce = 0;         // --vce=N
 int g_vce_rounds = 1;  // --vce-rounds=R
+bool g_vce_stop = false;  // --vce-stop
 
 Verdict RunDcs(const PoseGraph& input, const OptimizerParams& optimizer, double information_scale,
                const RobustParams& params) {
@@ -214,7 +219,15 @@ Verdict RunDcs(const PoseGraph& input, const OptimizerParams& optimizer, double 
       for (std::size_t i = 0; i < input.edges.size(); ++i) {
         if (verdict.accepted[i]) kept.edges.push_back(weighted.edges[i]);
       }
-      const auto [w_odometry, w_loops] = VarianceComponents(kept, iterations, &log);
+      double first_s2_loops = 0.0;
+      const auto [w_odometry, w_loops] = VarianceComponents(kept, iterations, &log, &first_s2_loops);
+      // --vce-stop: the accepted loops at their current weight should look better than
+      // their covariances (the accepted set is the consistent subset); once their variance
+      // factor reaches 1 the set has taken in loops that do not fit: no more rounds.
+      if (g_vce_stop && round > 0 && first_s2_loops >= 1.0) {
+        log += "stop (loops' s2 >= 1); ";
+        break;
+      }
       loop_weight *= w_loops / w_odometry;
       char note[64];
       std::snprintf(note, sizeof note, "round %d: loops x %.3f; ", round, loop_weight);
@@ -735,6 +748,8 @@ int main(int argc, char** argv) {
       options.loop_information_scale = std::atof(arg.c_str() + 25);
     } else if (arg.rfind("--wide-loops=", 0) == 0) {
       std::sscanf(arg.c_str() + 13, "%lf,%lf", &g_wide_c, &g_wide_w);
+    } else if (arg == "--vce-stop") {
+      g_vce_stop = true;
     } else if (arg.rfind("--vce-rounds=", 0) == 0) {
       g_vce_rounds = std::atoi(arg.c_str() + 13);
     } else if (arg.rfind("--vce=", 0) == 0) {
@@ -777,6 +792,6 @@ int main(int argc, char** argv) {
   if (mode == "rrr") return Rrr(options, std::vector<std::string>(args.begin() + 1, args.end()));
   std::fprintf(stderr,
                "usage: data_association_eval [OPTIONS] manhattan [SEED [COUNT...]] | [OPTIONS] rrr [FILE...]\n"
-               "options: --lazy | --dcs, --random | --grouped, --diagnose, --true-only, --warm-iterations=N, --gate-scale=X, --window=N,\n         --null-log-prob=X, --revision-chi2=X (0: no revision of committed decisions),\n         --information-scale-max=X (1: no calibration), --no-readmit,\n         --dcs-information-scale=X, --dcs-information-scale-max=X (1: DCS without calibration),\n         --loop-information-scale=X (rrr: loop edges' information times X), --wide-loops=C,W, --vce=N, --vce-rounds=R, --labels, --label-m=X, --label-deg=X (B25b's true label: GPS within X m and X deg; 2, 20)\n");
+               "options: --lazy | --dcs, --random | --grouped, --diagnose, --true-only, --warm-iterations=N, --gate-scale=X, --window=N,\n         --null-log-prob=X, --revision-chi2=X (0: no revision of committed decisions),\n         --information-scale-max=X (1: no calibration), --no-readmit,\n         --dcs-information-scale=X, --dcs-information-scale-max=X (1: DCS without calibration),\n         --loop-information-scale=X (rrr: loop edges' information times X), --wide-loops=C,W, --vce=N, --vce-rounds=R, --vce-stop, --labels, --label-m=X, --label-deg=X (B25b's true label: GPS within X m and X deg; 2, 20)\n");
   return 2;
 }
