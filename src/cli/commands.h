@@ -48,6 +48,7 @@ struct MapArgs {
   bool no_loop_closure = false;
   bool no_grid = false;          // skip the occupancy grid
   bool quiet = false;            // no progress on stderr
+  std::string params_path;       // core params YAML; its slam section is used (empty: defaults)
 };
 int RunMap(const MapArgs& args);
 

@@ -64,6 +64,7 @@ int main(int argc, char** argv) {
   map->add_flag("--no-loop-closure", map_args.no_loop_closure, "consecutive edges only");
   map->add_flag("--no-grid", map_args.no_grid, "do not render the occupancy grid");
   map->add_flag("--quiet", map_args.quiet, "no progress on stderr");
+  map->add_option("--params", map_args.params_path, "the core's YAML params file (as adit replay's); its slam section is used")->check(CLI::ExistingFile);
 
   CLI::App* eval = app.add_subcommand("eval", "evaluate trajectories");
   eval->require_subcommand(1);

@@ -1,4 +1,4 @@
-// `adit map LOG --out DIR [--no-odometry] [--odometry-only] [--no-loop-closure]`: offline 2-D
+// `adit map LOG --out DIR [--no-odometry] [--odometry-only] [--no-loop-closure] [--params FILE]`: offline 2-D
 // SLAM (slam/slam2d.h) over a frame log, a ROS 1 bag (.bag) or a CARMEN log. Writes
 //   DIR/trajectory.tum   one pose per scan at the scan's own stamp (TUM, for evo and
 //                        `adit eval relations`)
@@ -31,6 +31,7 @@
 #include "render/report.h"
 #endif
 #include "cli/commands.h"
+#include "cli/params_file.h"
 #include "import/carmen_reader.h"
 #include "io/file.h"
 #include "io/frame_log_format.h"
@@ -353,6 +354,9 @@ int Fail(const std::string& message, int code) {
 
 int RunMap(const MapArgs& args) {
   const Clock::time_point start = Clock::now();
+  // Params first: a bad file fails before the (long) log load and before DIR is made.
+  Outcome<CoreParams> core_params = LoadCoreParams(args.params_path);
+  if (!core_params.ok()) return Fail(core_params.error().message, 1);
   Outcome<LoadedLog> log = LoadLog(args.log);
   if (!log.ok()) return Fail(log.error().message, 1);
   const int laser_id = FirstSensor(log.value().sensors, SensorKind::kLaserHorizontal);
@@ -369,7 +373,7 @@ int RunMap(const MapArgs& args) {
     run.trajectory = OdometryAtScans(log.value(), laser_id, odom_id);
     run.summary = JsonLine().Int("scans", static_cast<std::int64_t>(run.trajectory.size())).Str("mode", "odometry_only").Finish();
   } else {
-    slam::Slam2dParams params;
+    slam::Slam2dParams params = core_params.value().slam;
     params.use_odometry = !args.no_odometry && odom_id >= 0;
     params.loop_closure.enabled = !args.no_loop_closure;
     run = RunSlam(log.value(), laser_id, odom_id, params, args.quiet);

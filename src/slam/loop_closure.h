@@ -40,12 +40,12 @@ ScanMatchParams DefaultLoopMatcherParams();
 struct LoopClosureParams {
   bool enabled = true;                  // false: consecutive edges only
   double search_radius_m = 15.0;        // anchors this close may overlap (maps ~5 m long, laser 30 m; 10 m: bruceton 0.51 m ATE, 15 m: 0.37)
-  // Skip the last few maps: consecutive edges tie them. 6 maps = 15 m of path at 2.5 m maps
-  // (3 with 5 m maps); at 3, most of the 2.5 m maps' closures were with their own recent past.
-  std::int64_t index_gap_min = 6;
-  // Matches tried per new local map: bounds the cost. 2 with 2.5 m maps (0.8 per metre of
-  // path; 3 with 5 m maps, 0.6): Intel 0.0370 m at 2, 0.0362 at 3, 11.1 vs 12.6 s CPU.
-  std::int64_t candidates_max = 2;
+  // Skip the last few maps: consecutive edges tie them. 3 maps = 15 m of path at 5 m maps
+  // (6 with 2.5 m maps: at 3, most of their closures were with their own recent past).
+  std::int64_t index_gap_min = 3;
+  // Matches tried per new local map: bounds the cost. 3 with 5 m maps (0.6 per metre of
+  // path); with 2.5 m maps 2 (Intel 0.0370 m at 2, 0.0362 at 3, 11.1 vs 12.6 s CPU).
+  std::int64_t candidates_max = 3;
   double inlier_fraction_min = 0.6;     // step 3; a wrong corridor fits ~0.3-0.5
   // Step 3's partial overlap (0 overlap_fraction_min > 1: off). On bruceton, the route's end
   // against its start fitted 0.50 of the map, 0.93 of its overlap (0.54 of the map).

@@ -54,11 +54,12 @@ struct Slam2dParams {
   double key_distance_m = 0.1;             // motion that makes a new key scan...
   double key_yaw_rad = 0.05;               // ...or this rotation (~3 degrees)
   double guess_speed_mps_max = 2.0;        // without odometry: the constant-velocity guess's bound
-  // Path length of one local map. The 5 m until session 10: a scan is placed by its
-  // map's anchor and the front end's pose in the map, so the in-map drift enters every
-  // relation between two passes; 2.5 m: Intel 0.0455 -> 0.0370 m, fr079 0.0704 -> 0.0666,
-  // bruceton ATE 0.344 -> 0.285 (docs/notes-slam-accuracy.md, session 10).
-  double local_map_distance_m = 2.5;
+  // Path length of one local map: the (and the paper's) 5 m. Shorter maps measured
+  // better on the real logs (session 10, with the loop and odometry-edge settings of
+  // fixtures/params/slam-2.5m-maps.yaml: Intel 0.0455 -> 0.0370 m, fr079 0.0704 -> 0.0666,
+  // bruceton ATE 0.344 -> 0.285), but fr-clinic turns chaotic with the length (0.13 m at 2.5,
+  // 0.88 at 2.75): `adit map --params` selects them (docs/notes-slam-accuracy.md, session 10).
+  double local_map_distance_m = 5.0;
   std::int64_t local_map_key_scans_max = 200;  // bounds a map's points when turning on the spot
   double local_map_voxel_m = 0.05;         // thinning of a finished map's points
   std::int64_t local_map_points_max = 4000;   // points kept per local map: memory per km bounded
@@ -126,7 +127,7 @@ struct Slam2dParams {
   // on: fr-clinic 0.649 / 0.394 m at 0.35 / 0.25 (3 candidates), 0.133 / 0.153 / 0.153 m at
   // 0.22 / 0.18 / 0.15 (2 candidates);
   // the floor does not bind on Intel, fr079, mit-csail (identical outputs at 0.18 and 0.35).
-  double odometry_edge_scale = 0.22;          // sigma multiple of the measured spread (0.35 with 5 m maps)
+  double odometry_edge_scale = 0.35;          // sigma multiple of the measured spread (0.22 with 2.5 m maps)
   // Heading only by default: odometry's translation error between two anchors is mostly its
   // heading error carried along the path (lateral, correlated with the heading), which a
   // diagonal covariance cannot say; on the synthetic ring with a 0.03 rad/m heading bias the

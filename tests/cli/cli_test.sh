@@ -62,5 +62,21 @@ contains "map writes a map_server YAML" "$work/map/map.yaml" "image: map.pgm"
 [ "$(head -c 2 "$work/map/map.pgm")" = "P5" ] && echo "ok   map writes a binary PGM" ||
   { echo "FAIL map.pgm is not P5"; failures=$((failures + 1)); }
 
+
+# --params: the core's params file; its slam section is used. 2.5 m maps make more of them.
+"$adit" map "$root/fixtures/logs/intel-first60s.bag" --out "$work/map25" --no-grid --quiet \
+  --params "$root/fixtures/params/slam-2.5m-maps.yaml" > "$work/out25" 2>&1
+expect "map with --params" 0 $?
+maps5=$(grep -o '"local_maps":[0-9]*' "$work/out" | cut -d: -f2)
+maps25=$(grep -o '"local_maps":[0-9]*' "$work/out25" | cut -d: -f2)
+[ -n "$maps5" ] && [ -n "$maps25" ] && [ "$maps25" -gt "$maps5" ] && echo "ok   map --params changes the local map length ($maps5 -> $maps25 maps)" ||
+  { echo "FAIL map --params: local maps '$maps5' -> '$maps25'"; failures=$((failures + 1)); }
+printf 'slam:\n  local_map_distnce_m: 2.5\n' > "$work/bad.yaml"
+"$adit" map "$root/fixtures/logs/intel-first60s.bag" --out "$work/map_bad" --params "$work/bad.yaml" > "$work/out" 2>&1
+expect "map with a bad params file" 1 $?
+contains "map names the params file, line and key" "$work/out" "bad.yaml:2: unknown key 'slam.local_map_distnce_m'"
+[ ! -e "$work/map_bad" ] && echo "ok   map with bad params creates no output folder" ||
+  { echo "FAIL map with bad params created its output folder"; failures=$((failures + 1)); }
+
 if [ "$failures" -gt 0 ]; then echo "cli: $failures failures"; exit 1; fi
 echo "cli: all checks pass"
