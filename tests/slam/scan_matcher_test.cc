@@ -38,6 +38,15 @@ void RequirePsd(const Eigen::Matrix3d& information) {
   REQUIRE(eigen.eigenvalues().minCoeff() >= -1e-9 * eigen.eigenvalues().maxCoeff());
 }
 
+// The same bytes from two ways of preparing one reference.
+void CheckSameMatch(const ScanMatchResult& a, const ScanMatchResult& b) {
+  CHECK(a.T_ref_scan.x_m == b.T_ref_scan.x_m);
+  CHECK(a.T_ref_scan.y_m == b.T_ref_scan.y_m);
+  CHECK(a.T_ref_scan.yaw_rad == b.T_ref_scan.yaw_rad);
+  CHECK(a.iterations == b.iterations);
+  CHECK(a.information == b.information);
+}
+
 TEST_CASE("Matching a scan to itself gives the identity, converged") {
   const ScanMatchParams params;
   for (const testing::World& world : {testing::Room(), testing::LCorridor()}) {
@@ -220,11 +229,7 @@ TEST_CASE("A prepared reference matches as the cloud does, scan after scan") {
     const ScanMatchResult b = MatchScansWithPrior(reference, scan, guess, p, params);
     REQUIRE(a.ok());
     CHECK(ErrorOf(a.T_ref_scan, truth).translation_m < 0.01);
-    CHECK(a.T_ref_scan.x_m == b.T_ref_scan.x_m);
-    CHECK(a.T_ref_scan.y_m == b.T_ref_scan.y_m);
-    CHECK(a.T_ref_scan.yaw_rad == b.T_ref_scan.yaw_rad);
-    CHECK(a.iterations == b.iterations);
-    CHECK(a.information == b.information);
+    CheckSameMatch(a, b);
   }
 }
 
@@ -314,11 +319,7 @@ TEST_CASE("A stack of one scan's own lines at the identity matches as the cloud 
     const ScanMatchResult a = MatchScansWithPrior(from_parts, scan, guess, p, params);
     const ScanMatchResult b = MatchScansWithPrior(from_cloud, scan, guess, p, params);
     REQUIRE(a.ok());
-    CHECK(a.T_ref_scan.x_m == b.T_ref_scan.x_m);
-    CHECK(a.T_ref_scan.y_m == b.T_ref_scan.y_m);
-    CHECK(a.T_ref_scan.yaw_rad == b.T_ref_scan.yaw_rad);
-    CHECK(a.iterations == b.iterations);
-    CHECK(a.information == b.information);
+    CheckSameMatch(a, b);
   }
 }
 
