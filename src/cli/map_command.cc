@@ -374,8 +374,9 @@ int RunMap(const MapArgs& args) {
     run.summary = JsonLine().Int("scans", static_cast<std::int64_t>(run.trajectory.size())).Str("mode", "odometry_only").Finish();
   } else {
     slam::Slam2dParams params = core_params.value().slam;
-    params.use_odometry = !args.no_odometry && odom_id >= 0;
-    params.loop_closure.enabled = !args.no_loop_closure;
+    // The flags can only switch off what the params file (or the default) switched on.
+    params.use_odometry = params.use_odometry && !args.no_odometry && odom_id >= 0;
+    params.loop_closure.enabled = params.loop_closure.enabled && !args.no_loop_closure;
     run = RunSlam(log.value(), laser_id, odom_id, params, args.quiet);
   }
   const double slam_s = SecondsSince(slam_start);

@@ -91,6 +91,14 @@ Eigen::Vector2d LineNormal(const ReferenceModel& model, int index, const ScanMat
   return eigen.eigenvectors().col(0).normalized();
 }
 
+// The fields the normals are computed with, kept in the model (both constructors).
+void RecordNormalParams(const ScanMatchParams& params, ReferenceModel* model) {
+  model->normal_neighbors = params.normal_neighbors;
+  model->normal_radius_m = params.normal_radius_m;
+  model->line_ratio_max = params.line_ratio_max;
+  model->line_noise_m = params.line_noise_m;
+}
+
 void ComputeNormals(const ScanMatchParams& params, ReferenceModel* model, double span_m_min = 0.0) {
   model->normals.resize(model->cloud.points_m.size());
   model->isolated.resize(model->cloud.points_m.size());
@@ -451,10 +459,7 @@ bool ScanMatchParams::IsValid(std::string* why) const {
 ScanReference::ScanReference(const PointCloud2& reference, const ScanMatchParams& params)
     : model_(std::make_unique<ScanReferenceModel>(FinitePoints(reference))) {
   ADIT_CHECK(params.IsValid(nullptr));
-  model_->normal_neighbors = params.normal_neighbors;
-  model_->normal_radius_m = params.normal_radius_m;
-  model_->line_ratio_max = params.line_ratio_max;
-  model_->line_noise_m = params.line_noise_m;
+  RecordNormalParams(params, model_.get());
   ComputeNormals(params, model_.get());
 }
 
@@ -487,10 +492,7 @@ ScanReference::ScanReference(const std::vector<PlacedScanLines>& parts, const Sc
     : model_(std::make_unique<ScanReferenceModel>(StackParts(parts))) {
   ADIT_CHECK(params.IsValid(nullptr));
   ScanReferenceModel& model = *model_;
-  model.normal_neighbors = params.normal_neighbors;
-  model.normal_radius_m = params.normal_radius_m;
-  model.line_ratio_max = params.line_ratio_max;
-  model.line_noise_m = params.line_noise_m;
+  RecordNormalParams(params, &model);
   const std::size_t n = model.cloud.points_m.size();
   model.normals.reserve(n);
   model.isolated.reserve(n);
