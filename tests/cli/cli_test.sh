@@ -71,6 +71,18 @@ maps5=$(grep -o '"local_maps":[0-9]*' "$work/out" | cut -d: -f2)
 maps25=$(grep -o '"local_maps":[0-9]*' "$work/out25" | cut -d: -f2)
 [ -n "$maps5" ] && [ -n "$maps25" ] && [ "$maps25" -gt "$maps5" ] && echo "ok   map --params changes the local map length ($maps5 -> $maps25 maps)" ||
   { echo "FAIL map --params: local maps '$maps5' -> '$maps25'"; failures=$((failures + 1)); }
+# A file's use_odometry: false holds against the flags' defaults (the flags only switch off):
+# the same trajectory as --no-odometry, and not the one with odometry.
+printf 'slam:\n  use_odometry: false\n' > "$work/noodo.yaml"
+"$adit" map "$root/fixtures/logs/intel-first60s.bag" --out "$work/map_fileno" --no-grid --quiet \
+  --params "$work/noodo.yaml" > /dev/null 2>&1
+expect "map with use_odometry: false in the params file" 0 $?
+"$adit" map "$root/fixtures/logs/intel-first60s.bag" --out "$work/map_flagno" --no-grid --quiet --no-odometry > /dev/null 2>&1
+expect "map --no-odometry" 0 $?
+cmp -s "$work/map_fileno/trajectory.tum" "$work/map_flagno/trajectory.tum" &&
+  ! cmp -s "$work/map_fileno/trajectory.tum" "$work/map/trajectory.tum" &&
+  echo "ok   map: the params file's use_odometry: false is kept (= --no-odometry, != with odometry)" ||
+  { echo "FAIL map: the params file's use_odometry: false was not kept"; failures=$((failures + 1)); }
 printf 'slam:\n  local_map_distnce_m: 2.5\n' > "$work/bad.yaml"
 "$adit" map "$root/fixtures/logs/intel-first60s.bag" --out "$work/map_bad" --params "$work/bad.yaml" > "$work/out" 2>&1
 expect "map with a bad params file" 1 $?
