@@ -123,12 +123,30 @@ bool DataAssociationParams::IsValid(std::string* why) const {
   if (!(revision_fraction >= 0.0) || !std::isfinite(revision_fraction)) return fail("revision_fraction must be finite and >= 0");
   if (revision_solves_per_decision < 0) return fail("revision_solves_per_decision must be >= 0");
   if (revision_iterations < 1) return fail("revision_iterations must be >= 1");
+  if (!(wide_information_divisor >= 1.0) || !std::isfinite(wide_information_divisor)) {
+    return fail("wide_information_divisor must be finite and >= 1");
+  }
+  if (!(wide_weight > 0.0 && wide_weight < 1.0)) return fail("wide_weight must be in (0, 1)");
   std::string optimizer_why;
   if (!optimizer.IsValid(&optimizer_why)) {
     if (why != nullptr) *why = "optimizer: " + optimizer_why;
     return false;
   }
   return true;
+}
+
+AssociationDecision LoopDecision(const GraphEdge& edge, const DataAssociationParams& params) {
+  AssociationDecision decision;
+  const double c = params.wide_information_divisor, w = params.wide_weight;
+  if (!(c > 1.0)) {
+    decision.alternatives.push_back(AssociationAlternative{{edge}, 0.0});
+    return decision;
+  }
+  decision.alternatives.push_back(AssociationAlternative{{edge}, std::log(1.0 - w)});
+  GraphEdge wide = edge;
+  wide.information /= c;
+  decision.alternatives.push_back(AssociationAlternative{{wide}, std::log(w) - 1.5 * std::log(c)});
+  return decision;
 }
 
 DataAssociationTree::DataAssociationTree(PoseGraph base, const DataAssociationParams& params)

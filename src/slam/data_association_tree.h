@@ -150,6 +150,22 @@ struct DataAssociationParams {
   double information_scale_max = 4.0;
   std::int64_t calibration_redundancy_min = 300;
   double calibration_ratio_min = 10.0;
+  // The wide match model of a loop edge (LoopDecision, below; off while
+  // wide_information_divisor is 1): a loop measurement is modelled as a two-component scale
+  // mixture, the edge as given with probability 1 - W and the edge with its information / C
+  // with probability W (C = wide_information_divisor, W = wide_weight). Each component is
+  // one alternative of the decision, its match log-probability the component's weight and
+  // Gaussian normaliser relative to the edge's: log(1 - W), and log W - 3/2 log C (the
+  // normaliser det(Omega / C)^(1/2) that L otherwise drops; 3 dof). Against the null the
+  // wide alternative alone is accepted when its chi2 rise (the edge's chi2 / C) is below
+  // 2 (log W - 3/2 log C - null_log_prob), i.e. the edge's chi2 < C (11.345 - 3 ln C + 2 ln W)
+  // for the default null: 21.7 for C = 7, W = 0.3 (C ~ 7.2 maximises it for that W) against
+  // 11.345 for the edge alone, so a true loop whose covariance is too optimistic (~1.4x in
+  // sigma) is kept, pulling the map with a seventh of its information, while a false loop
+  // tens of sigma off still pays more than the null. docs/data-association.md; measured there (B25b, Manhattan). Not a default: 2-10x the
+  // solves.
+  double wide_information_divisor = 1.0;  // C >= 1; 1: one alternative (the edge, log-prob 0)
+  double wide_weight = 0.3;               // W in (0, 1), used when C > 1
   OptimizerParams optimizer = WarmOptimizerParams();  // per child: a short warm re-solve
 
   // A warm re-solve: few iterations, a small initial damping (the start is near the optimum).
@@ -174,6 +190,8 @@ struct DataAssociationParams {
     v.Field("revision_fraction", revision_fraction, "", "share of the needed chi2 drop a cluster's chi2 must reach");
     v.Field("revision_solves_per_decision", revision_solves_per_decision, "", "revision candidates solved per decision");
     v.Field("revision_iterations", revision_iterations, "", "LM iterations of a revision candidate's re-solve");
+    v.Field("wide_information_divisor", wide_information_divisor, "", "wide match model: the wide component's information divisor C (1: off)");
+    v.Field("wide_weight", wide_weight, "", "wide match model: the wide component's prior weight W");
     v.Group("optimizer", optimizer, "warm re-solve of each child node");
   }
   bool IsValid(std::string* why) const;
@@ -209,6 +227,12 @@ struct DataAssociationStats {
 // little lower (3 % for a 3 m error on a 17-pose loop, the test), hence gate_scale. 0 when
 // no path joins them.
 double GateChi2LowerBound(const PoseGraph& graph, const GraphEdge& edge);
+
+// The decision of one loop edge under params' match model: without the wide model (divisor
+// 1) one alternative, the edge with match log-probability 0; with it two, alternative 0 the
+// edge (log(1 - W)) and alternative 1 the edge with its information / C (log W - 3/2 log C).
+// Either alternative accepts the loop (a choice != kNullChoice). params must be valid.
+AssociationDecision LoopDecision(const GraphEdge& edge, const DataAssociationParams& params);
 
 class DataAssociationTree {
  public:

@@ -25,6 +25,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -544,6 +545,82 @@ TEST_CASE("a right match the false group pushed out alone comes back once the gr
   CHECK(without.Choices()[6] == kNullChoice);             // but 18 -> 2 stays out
   CHECK(without.stats().readmissions == 0);
   CHECK(with.LogLikelihood() > without.LogLikelihood());
+}
+
+}  // namespace
+}  // namespace adit::slam
+
+namespace adit::slam {
+namespace {
+
+// The wide match model (DataAssociationParams::wide_*, LoopDecision). Exact odometry,
+// stiff (1 cm, 0.002 rad per 1 m step), so a loop's chi2 rise is mostly its own error
+// against its own information (0.1 m, 0.05 rad).
+PoseGraph MakeStiffSquare(int count, std::vector<GraphPose>* truth) {
+  PoseGraph base = MakeSquareLoop(count, truth);
+  for (GraphEdge& edge : base.edges) edge.information = Information(0.01, 0.002);
+  return base;
+}
+
+// One tree per decision: the base and a single loop 0 -> 16 off by shift_m.
+std::int64_t ChoiceFor(const PoseGraph& base, const GraphEdge& loop, const DataAssociationParams& params) {
+  DataAssociationTree tree = MakeTree(base, params);
+  REQUIRE_FALSE(tree.AddDecision(LoopDecision(loop, params)));
+  REQUIRE(tree.Choices().size() == 1);
+  return tree.Choices()[0];
+}
+
+TEST_CASE("LoopDecision: one alternative without the wide model, the two components with it") {
+  std::vector<GraphPose> truth;
+  MakeSquareLoop(18, &truth);
+  const GraphEdge loop = Loop(truth, 0, 16, 0.0, 0.0).edges[0];
+  DataAssociationParams params;
+  const AssociationDecision plain = LoopDecision(loop, params);
+  REQUIRE(plain.alternatives.size() == 1);
+  CHECK(plain.alternatives[0].match_log_prob == 0.0);
+  CHECK(plain.alternatives[0].edges[0].information == loop.information);
+  params.wide_information_divisor = 7.0;
+  params.wide_weight = 0.3;
+  const AssociationDecision wide = LoopDecision(loop, params);
+  REQUIRE(wide.alternatives.size() == 2);
+  CHECK(wide.alternatives[0].match_log_prob == Approx(std::log(0.7)));
+  CHECK(wide.alternatives[0].edges[0].information == loop.information);
+  CHECK(wide.alternatives[1].match_log_prob == Approx(std::log(0.3) - 1.5 * std::log(7.0)));
+  CHECK(wide.alternatives[1].edges[0].information.isApprox(loop.information / 7.0));
+  std::string why;
+  params.wide_information_divisor = 0.5;
+  CHECK_FALSE(params.IsValid(&why));
+  CHECK(why == "wide_information_divisor must be finite and >= 1");
+  params.wide_information_divisor = 7.0;
+  params.wide_weight = 1.0;
+  CHECK_FALSE(params.IsValid(&why));
+  CHECK(why == "wide_weight must be in (0, 1)");
+}
+
+TEST_CASE("the wide match model keeps a true loop with a too optimistic covariance, not a false one") {
+  std::vector<GraphPose> truth;
+  const PoseGraph base = MakeStiffSquare(18, &truth);
+  // A true loop 0.4 m off (4 sigma of its claimed 0.1 m: its covariance is too optimistic),
+  // a close one (0.05 m) and a false one (2 m, an aliased place).
+  const GraphEdge optimistic = Loop(truth, 0, 16, 0.4, 0.0).edges[0];
+  const GraphEdge close = Loop(truth, 0, 16, 0.05, 0.0).edges[0];
+  const GraphEdge aliased = Loop(truth, 0, 16, 2.0, 0.0).edges[0];
+  // The optimistic loop's chi2 rise lies between the edge's acceptance (2 x 5.6725 = 11.345)
+  // and the wide model's (7 x (11.345 - 3 ln 7 + 2 ln 0.3) = 21.7): the case the model is for.
+  const double rise = SolvedRise(base, optimistic);
+  CHECK(rise > 11.345);
+  CHECK(rise < 21.7);
+  CHECK(SolvedRise(base, aliased) > 10.0 * 21.7);
+  DataAssociationParams narrow;
+  DataAssociationParams wide;
+  wide.wide_information_divisor = 7.0;
+  wide.wide_weight = 0.3;
+  CHECK(ChoiceFor(base, optimistic, narrow) == kNullChoice);  // rejected without the wide model
+  CHECK(ChoiceFor(base, optimistic, wide) == 1);              // accepted, by its wide component
+  CHECK(ChoiceFor(base, close, narrow) == 0);
+  CHECK(ChoiceFor(base, close, wide) == 0);                   // a close loop keeps its own information
+  CHECK(ChoiceFor(base, aliased, narrow) == kNullChoice);
+  CHECK(ChoiceFor(base, aliased, wide) == kNullChoice);       // the false loop is still rejected
 }
 
 }  // namespace
