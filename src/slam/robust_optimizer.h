@@ -27,6 +27,32 @@
 //      information). The second pass decides; the scale is estimated once, from the first.
 //      Manhattan's clean optimum has chi2 146 for a redundancy of 6297 (covariances ~45x too
 //      large): uncalibrated, 1000 grouped false loops bend it by tens of metres.
+//   7. Variance components (params.vce_iterations > 0; off by default): the loops' weight
+//      against the odometry's estimated from the data, for loop covariances that are too
+//      optimistic (B25b's: a variance ~3-8x the file's against the GPS). After 2-6, on the
+//      odometry and the accepted loops: at their least-squares optimum (a full solve with the
+//      optimiser's defaults, from the input's initial poses) each group k's variance factor
+//      s2_k = chi2_k / r_k, r_k = 3 m_k - tr(H^-1 H_k) its redundancy (H the Gauss-Newton
+//      information, vertex 0 fixed; Foerstner; Koch, "Parameter estimation and hypothesis
+//      testing in linear models", sec. 3.6); each group's information divided by it and the
+//      estimate repeated, vce_iterations times. Only the ratio is used (the common level is
+//      biased by the selection: the accepted set is the consistent subset): every loop's
+//      information is multiplied by w_loops / w_odometry, the odometry keeps the file's, and
+//      steps 2-6 run again on all loops from the input's initial poses. That is one round;
+//      at most vce_rounds_max rounds, the weights multiplying up. The stop rule (vce_stop):
+//      before round r > 0 reweights, if the accepted loops' variance factor at their current
+//      weight (the first iteration's s2_loops) is at least the threshold, the rounds stop
+//      and the last pass stands. The threshold (vce_stop_variance_factor; 0: the gate's own
+//      value VceStopVarianceFactor(accept_chi2) = E[chi2_3 | chi2_3 <= accept_chi2] / 3,
+//      0.9647 at 11.345) is what a set of true loops at the right weight shows after the
+//      acceptance gate: an accepted set at or above it is not optimistic at its weight, so
+//      a further weakening is not the loops' own fit asking for it but loops that do not fit
+//      (the feedback that runs away on RRR's Bovisa: weaker loops, more of them accepted,
+//      larger loop residuals, weaker loops). Session 10 chose the statistic, with the
+//      threshold 1, after seeing Bovisa run away (docs/notes-data-association.md); the gate's
+//      value replaces the round number, the statistic stays post hoc. The weights are the
+//      loops' relative to the odometry's: with honest odometry the gated loops look better
+//      than it and are strengthened even when too optimistic (robust_optimizer_test: a miss).
 // Everything is deterministic: edges in file order, no randomness.
 #pragma once
 
@@ -51,6 +77,13 @@ struct RobustParams {
   double information_scale_max = 4.0;
   std::int64_t calibration_redundancy_min = 300;
   double calibration_ratio_min = 10.0;
+  // Step 7 (off with 0 iterations). 3 iterations and 6 rounds are session 10's evaluation
+  // settings (data_association_eval --dcs --vce=3 --vce-rounds=6 --vce-stop, whose stop
+  // threshold is 1).
+  std::int64_t vce_iterations = 0;       // variance-component iterations per round (0: no step 7)
+  std::int64_t vce_rounds_max = 6;       // rounds of reweighting and DCS again
+  bool vce_stop = true;                  // the stop rule
+  double vce_stop_variance_factor = 0.0; // its threshold on the accepted loops' s2 (0: the gate's value)
 
   template <class V>
   void VisitFields(V& v) {
@@ -61,8 +94,20 @@ struct RobustParams {
     v.Field("information_scale_max", information_scale_max, "", "largest information scale the calibration may apply (1: none)");
     v.Field("calibration_redundancy_min", calibration_redundancy_min, "", "redundancy of the accepted set before the calibration applies");
     v.Field("calibration_ratio_min", calibration_ratio_min, "", "redundancy / chi2 of the accepted set from which it calibrates");
+    v.Field("vce_iterations", vce_iterations, "", "variance-component iterations per round (0: loops keep the file's weight)");
+    v.Field("vce_rounds_max", vce_rounds_max, "", "variance-component rounds (reweight the loops, DCS again) at most");
+    v.Field("vce_stop", vce_stop, "", "stop the variance-component rounds once the accepted loops' variance factor reaches the threshold");
+    v.Field("vce_stop_variance_factor", vce_stop_variance_factor, "", "that threshold (0: the acceptance gate's value, 0.9647 at 11.345)");
   }
   bool IsValid(std::string* why) const;
+};
+
+// One iteration of step 7's estimate.
+struct VarianceComponentIteration {
+  std::int64_t round = 0, iteration = 0;
+  std::int64_t loops = 0;              // accepted loops in the estimate
+  double chi2_loops = 0.0, redundancy_loops = 0.0, s2_loops = 0.0;
+  double chi2_odometry = 0.0, redundancy_odometry = 0.0, s2_odometry = 0.0;
 };
 
 struct RobustResult {
@@ -76,11 +121,22 @@ struct RobustResult {
   double information_scale = 1.0;   // step 6's k (1: not calibrated)
   double variance_factor_ratio = 0.0;  // step 6's redundancy / chi2 of the first pass (0: redundancy too low)
   std::int64_t passes = 1;          // 2 when step 6 re-ran steps 2-5
+  // Step 7 (the fields above are then the last DCS run's):
+  std::int64_t vce_rounds = 0;      // rounds that reweighted the loops and ran DCS again
+  bool vce_stopped = false;         // the stop rule ended the rounds
+  double vce_stop_threshold = 0.0;  // its threshold (0 without the rule)
+  double loop_weight = 1.0;         // the loops' information multiplier of the last run
+  std::vector<double> round_loop_weight;  // per round: the loops' weight it applied
+  std::vector<VarianceComponentIteration> vce;  // every estimate's iterations
 };
+
+// Step 7's threshold from the acceptance gate: E[chi2_3 | chi2_3 <= accept_chi2] / 3 =
+// P(chi2_5 <= accept_chi2) / P(chi2_3 <= accept_chi2).
+double VceStopVarianceFactor(double accept_chi2);
 
 bool IsLoopEdge(const GraphEdge& edge);
 
-// Steps 1-6. Errors as OptimizePoseGraph's.
+// Steps 1-7. Errors as OptimizePoseGraph's.
 Outcome<RobustResult> OptimizeRobust(const PoseGraph& graph, const OptimizerParams& optimizer,
                                      const RobustParams& params);
 

@@ -22,10 +22,12 @@
 // loops binned by their GPS error, with what each method accepted; --label-m=X,
 // --label-deg=X: the true label's thresholds, 2 m and 20 deg by default;
 // --loop-information-scale=X (rrr): every loop's information times X; --wide-loops=C,W:
-// the tree's decisions as a two-component scale mixture, see RunLazy; --vce=N: DCS, the
-// variance components of odometry and loops on its accepted set (N iterations), DCS again
-// with them, see VarianceComponents; --vce-rounds=R repeats it; --vce-stop ends the rounds
-// once the accepted loops' variance factor at their current weight reaches 1.)
+// the tree's wide match model (DataAssociationParams::wide_information_divisor C and
+// wide_weight W, slam::LoopDecision); --vce=N: DCS with OptimizeRobust's step 7
+// (RobustParams::vce_iterations = N: the variance components of odometry and loops on its
+// accepted set, DCS again with them); --vce-rounds=R its rounds (1 unless given);
+// --vce-stop its stop rule at the accepted loops' variance factor 1 (session 10's),
+// --vce-stop=X at X, --vce-stop=gate at VceStopVarianceFactor (none unless given).)
 // Wall times are printed for information (steady clock; this is a tool, not the core).
 #include <algorithm>
 #include <chrono>
@@ -37,9 +39,6 @@
 #include <string>
 #include <utility>
 #include <vector>
-
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
 
 #include "base/pose2.h"
 #include "slam/data_association_tree.h"
@@ -112,137 +111,8 @@ struct Verdict {
   std::string note;
 };
 
-// --vce=N: variance component estimation (Foerstner; Koch, "Parameter estimation and
-// hypothesis testing in linear models", sec. 3.6) for two groups, odometry and loops: at
-// the least-squares optimum of `graph` (odometry plus the loops to use), the group's
-// variance factor is chi2_k / r_k with r_k = 3 m_k - tr(H^-1 H_k) its redundancy (H the
-// Gauss-Newton information, vertex 0 fixed); each group's information is divided by it and
-// the estimate repeated, `iterations` times. Returns the weights (odometry, loops).
-std::pair<double, double> VarianceComponents(PoseGraph graph, int iterations, std::string* log,
-                                            double* first_s2_loops) {
-  double w_odometry = 1.0, w_loops = 1.0;
-  *first_s2_loops = 0.0;
-  const auto n = static_cast<std::int64_t>(graph.vertices.size()) - 1;  // free vertices
-  for (int it = 0; it < iterations; ++it) {
-    PoseGraph weighted = graph;
-    for (GraphEdge& e : weighted.edges) e.information *= IsLoopEdge(e) ? w_loops : w_odometry;
-    auto solved = OptimizePoseGraph(weighted, OptimizerParams{});
-    if (!solved.ok()) break;
-    graph.vertices = solved.value().graph.vertices;
-    weighted.vertices = graph.vertices;
-    std::vector<Eigen::Triplet<double>> triplets;
-    std::vector<std::pair<EdgeJacobians, std::size_t>> loop_jacobians;
-    double chi2_loops = 0.0, chi2_odometry = 0.0;
-    std::int64_t loops = 0, odometry = 0;
-    for (std::size_t i = 0; i < weighted.edges.size(); ++i) {
-      const GraphEdge& e = weighted.edges[i];
-      EdgeJacobians J;
-      const Vector3 r = EdgeResidual(weighted.vertices[e.from].T_world_vertex, weighted.vertices[e.to].T_world_vertex, e, &J);
-      const double chi2 = r.dot(e.information * r);
-      if (IsLoopEdge(e)) {
-        chi2_loops += chi2;
-        ++loops;
-        loop_jacobians.emplace_back(J, i);
-      } else {
-        chi2_odometry += chi2;
-        ++odometry;
-      }
-      const std::int64_t v[2] = {e.from - 1, e.to - 1};  // vertex 0 fixed
-      const Matrix3* Jv[2] = {&J.J_residual_pose_a, &J.J_residual_pose_b};
-      for (int a = 0; a < 2; ++a) {
-        for (int b = 0; b < 2; ++b) {
-          if (v[a] < 0 || v[b] < 0) continue;
-          const Matrix3 block = Jv[a]->transpose() * e.information * *Jv[b];
-          for (int r3 = 0; r3 < 3; ++r3) {
-            for (int c3 = 0; c3 < 3; ++c3) triplets.emplace_back(3 * v[a] + r3, 3 * v[b] + c3, block(r3, c3));
-          }
-        }
-      }
-    }
-    Eigen::SparseMatrix<double> H(3 * n, 3 * n);
-    H.setFromTriplets(triplets.begin(), triplets.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(H);
-    if (ldlt.info() != Eigen::Success) break;
-    double trace_loops = 0.0;  // tr(H^-1 H_loops) = sum over loops of tr(J H^-1 J^T Omega)
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(3 * n);
-    for (const auto& [J, i] : loop_jacobians) {
-      const GraphEdge& e = weighted.edges[i];
-      const std::int64_t v[2] = {e.from - 1, e.to - 1};
-      const Matrix3* Jv[2] = {&J.J_residual_pose_a, &J.J_residual_pose_b};
-      for (int c = 0; c < 3; ++c) {
-        rhs.setZero();
-        for (int a = 0; a < 2; ++a) {
-          if (v[a] >= 0) rhs.segment<3>(3 * v[a]) = Jv[a]->transpose() * e.information.col(c);
-        }
-        const Eigen::VectorXd x = ldlt.solve(rhs);
-        for (int a = 0; a < 2; ++a) {
-          if (v[a] >= 0) trace_loops += (*Jv[a] * x.segment<3>(3 * v[a]))(c);
-        }
-      }
-    }
-    const double r_loops = 3.0 * loops - trace_loops;
-    const double r_odometry = 3.0 * (loops + odometry) - 3.0 * n - r_loops;
-    const double s2_loops = chi2_loops / r_loops, s2_odometry = chi2_odometry / r_odometry;
-    char line[256];
-    std::snprintf(line, sizeof line, "vce %d: loops %lld, chi2 %.1f, r %.1f, s2 %.3f; odometry chi2 %.1f, r %.1f, s2 %.3f; ",
-                  it, static_cast<long long>(loops), chi2_loops, r_loops, s2_loops, chi2_odometry, r_odometry, s2_odometry);
-    *log += line;
-    if (!(s2_loops > 0.0 && s2_odometry > 0.0 && r_loops > 0.0 && r_odometry > 0.0)) break;
-    if (it == 0) *first_s2_loops = s2_loops;
-    w_loops /= s2_loops;
-    w_odometry /= s2_odometry;
-  }
-  return {w_odometry, w_loops};
-}
-
-int g_vce = 0;         // --vce=N
-int g_vce_rounds = 1;  // --vce-rounds=R
-bool g_vce_stop = false;  // --vce-stop
-
 Verdict RunDcs(const PoseGraph& input, const OptimizerParams& optimizer, double information_scale,
                const RobustParams& params) {
-  if (g_vce > 0) {
-    // DCS, then the variance components of its accepted set; the loops' information times
-    // their ratio to the odometry's (the odometry keeps the file's: the components' common
-    // level is biased by the selection, the accepted set being the consistent subset), and
-    // DCS again; g_vce_rounds times.
-    const auto start = std::chrono::steady_clock::now();
-    const int iterations = g_vce;
-    g_vce = 0;
-    PoseGraph weighted = input;
-    double loop_weight = 1.0;
-    std::string log;
-    Verdict verdict = RunDcs(weighted, optimizer, information_scale, params);
-    for (int round = 0; round < g_vce_rounds && !verdict.accepted.empty(); ++round) {
-      PoseGraph kept = input;
-      kept.edges.clear();
-      for (std::size_t i = 0; i < input.edges.size(); ++i) {
-        if (verdict.accepted[i]) kept.edges.push_back(weighted.edges[i]);
-      }
-      double first_s2_loops = 0.0;
-      const auto [w_odometry, w_loops] = VarianceComponents(kept, iterations, &log, &first_s2_loops);
-      // --vce-stop: the accepted loops at their current weight should look better than
-      // their covariances (the accepted set is the consistent subset); once their variance
-      // factor reaches 1 the set has taken in loops that do not fit: no more rounds.
-      if (g_vce_stop && round > 0 && first_s2_loops >= 1.0) {
-        log += "stop (loops' s2 >= 1); ";
-        break;
-      }
-      loop_weight *= w_loops / w_odometry;
-      char note[64];
-      std::snprintf(note, sizeof note, "round %d: loops x %.3f; ", round, loop_weight);
-      log += note;
-      weighted = input;
-      for (GraphEdge& e : weighted.edges) {
-        if (IsLoopEdge(e)) e.information *= loop_weight;
-      }
-      verdict = RunDcs(weighted, optimizer, information_scale, params);
-    }
-    g_vce = iterations;
-    verdict.note = log + verdict.note;
-    verdict.seconds = Seconds(start);
-    return verdict;
-  }
   const auto start = std::chrono::steady_clock::now();
   Verdict verdict;
   PoseGraph graph = input;  // --dcs-information-scale: every edge's information times it
@@ -260,13 +130,31 @@ Verdict RunDcs(const PoseGraph& input, const OptimizerParams& optimizer, double 
                 robust.value().information_scale);
   verdict.note = std::to_string(robust.value().reweightings) + " reweightings, " +
                  std::to_string(robust.value().passes) + " pass" + (robust.value().passes > 1 ? "es" : "") + calibration;
+  if (params.vce_iterations > 0) {  // --vce: step 7's estimates and rounds, before the last run's note
+    const RobustResult& r = robust.value();
+    std::string log;
+    char line[256];
+    const auto rounds = static_cast<std::int64_t>(r.round_loop_weight.size());
+    for (std::int64_t round = 0; round <= rounds; ++round) {
+      for (const VarianceComponentIteration& v : r.vce) {
+        if (v.round != round) continue;
+        std::snprintf(line, sizeof line, "vce %d: loops %lld, chi2 %.1f, r %.1f, s2 %.3f; odometry chi2 %.1f, r %.1f, s2 %.3f; ",
+                      static_cast<int>(v.iteration), static_cast<long long>(v.loops), v.chi2_loops, v.redundancy_loops,
+                      v.s2_loops, v.chi2_odometry, v.redundancy_odometry, v.s2_odometry);
+        log += line;
+      }
+      if (round < rounds) {
+        std::snprintf(line, sizeof line, "round %d: loops x %.3f; ", static_cast<int>(round), r.round_loop_weight[round]);
+        log += line;
+      } else if (r.vce_stopped) {
+        std::snprintf(line, sizeof line, "stop (loops' s2 >= %g); ", r.vce_stop_threshold);
+        log += line;
+      }
+    }
+    verdict.note = log + verdict.note;
+  }
   return verdict;
 }
-
-// --wide-loops=C,W: each loop decision has two alternatives, the edge (log-probability
-// log(1 - W)) and the edge with its information / C (log W - 3/2 log C: the Gaussian
-// normaliser of the wider component), a heavier-tailed match model.
-double g_wide_c = 1.0, g_wide_w = 0.0;
 
 // Odometry edges form the base; each loop edge is a decision, ordered by its later vertex
 // (then its earlier one, then file order). A last full LM run on the accepted graph gives
@@ -296,16 +184,8 @@ Verdict RunLazy(const PoseGraph& graph, const DataAssociationParams& params) {
     return verdict;
   }
   for (const std::size_t i : loops) {
-    AssociationDecision decision;
-    if (g_wide_c > 1.0) {  // --wide-loops: a two-component scale mixture, normalisers included
-      decision.alternatives.push_back(AssociationAlternative{{graph.edges[i]}, std::log(1.0 - g_wide_w)});
-      GraphEdge wide = graph.edges[i];
-      wide.information /= g_wide_c;
-      decision.alternatives.push_back(AssociationAlternative{{wide}, std::log(g_wide_w) - 1.5 * std::log(g_wide_c)});
-    } else {
-      decision.alternatives.push_back(AssociationAlternative{{graph.edges[i]}, 0.0});
-    }
-    if (Status status = tree.value().AddDecision(decision)) {
+    // --wide-loops=C,W: the library's wide match model (params.wide_*, LoopDecision).
+    if (Status status = tree.value().AddDecision(LoopDecision(graph.edges[i], params))) {
       verdict.note = "failed: " + status->message;
       return verdict;
     }
@@ -723,6 +603,9 @@ int Rrr(const Options& options, std::vector<std::string> files) {
 
 int main(int argc, char** argv) {
   Options options;
+  // The eval's --vce defaults (session 10): one round, no stop rule, unless asked.
+  options.robust.vce_rounds_max = 1;
+  options.robust.vce_stop = false;
   std::vector<std::string> args;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -747,13 +630,21 @@ int main(int argc, char** argv) {
     } else if (arg.rfind("--loop-information-scale=", 0) == 0) {
       options.loop_information_scale = std::atof(arg.c_str() + 25);
     } else if (arg.rfind("--wide-loops=", 0) == 0) {
-      std::sscanf(arg.c_str() + 13, "%lf,%lf", &g_wide_c, &g_wide_w);
-    } else if (arg == "--vce-stop") {
-      g_vce_stop = true;
+      // The wide match model (DataAssociationParams::wide_*): C,W.
+      std::sscanf(arg.c_str() + 13, "%lf,%lf", &options.tree.wide_information_divisor, &options.tree.wide_weight);
+    } else if (arg == "--vce-stop") {  // session 10's rule: the accepted loops' s2 reaching 1
+      options.robust.vce_stop = true;
+      options.robust.vce_stop_variance_factor = 1.0;
+    } else if (arg == "--vce-stop=gate") {  // the library's default: the gate's value
+      options.robust.vce_stop = true;
+      options.robust.vce_stop_variance_factor = 0.0;
+    } else if (arg.rfind("--vce-stop=", 0) == 0) {
+      options.robust.vce_stop = true;
+      options.robust.vce_stop_variance_factor = std::atof(arg.c_str() + 11);
     } else if (arg.rfind("--vce-rounds=", 0) == 0) {
-      g_vce_rounds = std::atoi(arg.c_str() + 13);
+      options.robust.vce_rounds_max = std::atoll(arg.c_str() + 13);
     } else if (arg.rfind("--vce=", 0) == 0) {
-      g_vce = std::atoi(arg.c_str() + 6);
+      options.robust.vce_iterations = std::atoll(arg.c_str() + 6);
     } else if (arg == "--labels") {
       options.labels = true;
     } else if (arg.rfind("--label-m=", 0) == 0) {
@@ -782,6 +673,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "data association params: %s\n", why.c_str());
     return 2;
   }
+  if (!options.robust.IsValid(&why)) {
+    std::fprintf(stderr, "robust params: %s\n", why.c_str());
+    return 2;
+  }
   if (mode == "manhattan") {
     const std::uint64_t seed = args.size() > 1 ? std::strtoull(args[1].c_str(), nullptr, 10) : 1;
     std::vector<int> counts;
@@ -792,6 +687,6 @@ int main(int argc, char** argv) {
   if (mode == "rrr") return Rrr(options, std::vector<std::string>(args.begin() + 1, args.end()));
   std::fprintf(stderr,
                "usage: data_association_eval [OPTIONS] manhattan [SEED [COUNT...]] | [OPTIONS] rrr [FILE...]\n"
-               "options: --lazy | --dcs, --random | --grouped, --diagnose, --true-only, --warm-iterations=N, --gate-scale=X, --window=N,\n         --null-log-prob=X, --revision-chi2=X (0: no revision of committed decisions),\n         --information-scale-max=X (1: no calibration), --no-readmit,\n         --dcs-information-scale=X, --dcs-information-scale-max=X (1: DCS without calibration),\n         --loop-information-scale=X (rrr: loop edges' information times X), --wide-loops=C,W, --vce=N, --vce-rounds=R, --vce-stop, --labels, --label-m=X, --label-deg=X (B25b's true label: GPS within X m and X deg; 2, 20)\n");
+               "options: --lazy | --dcs, --random | --grouped, --diagnose, --true-only, --warm-iterations=N, --gate-scale=X, --window=N,\n         --null-log-prob=X, --revision-chi2=X (0: no revision of committed decisions),\n         --information-scale-max=X (1: no calibration), --no-readmit,\n         --dcs-information-scale=X, --dcs-information-scale-max=X (1: DCS without calibration),\n         --loop-information-scale=X (rrr: loop edges' information times X), --wide-loops=C,W, --vce=N, --vce-rounds=R, --vce-stop[=X|=gate], --labels, --label-m=X, --label-deg=X (B25b's true label: GPS within X m and X deg; 2, 20)\n");
   return 2;
 }

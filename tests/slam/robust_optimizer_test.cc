@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include "graph_test_util.h"
@@ -144,7 +145,10 @@ struct Pessimistic {
   std::vector<bool> is_false;  // per edge
 };
 
-Pessimistic MakePessimistic(int laps, double inflation, int group, int group_from, double shift_m, int gap) {
+// loop_noise: the true loops' noise is loop_noise times the odometry's (their information
+// still claims the odometry's sigmas times inflation: > 1 makes the loops overconfident).
+Pessimistic MakePessimistic(int laps, double inflation, int group, int group_from, double shift_m, int gap,
+                            double loop_noise = 1.0) {
   Pessimistic p;
   constexpr double kSigmaXy = 0.01, kSigmaYaw = 0.002;
   Noise noise{12345};
@@ -162,9 +166,10 @@ Pessimistic MakePessimistic(int laps, double inflation, int group, int group_fro
     edge.from = a;
     edge.to = b;
     edge.T_a_b = testing::Relative(p.truth[a], p.truth[b]);
-    edge.T_a_b.x_m += noise.Gaussian(kSigmaXy);
-    edge.T_a_b.y_m += noise.Gaussian(kSigmaXy);
-    edge.T_a_b.yaw_rad += noise.Gaussian(kSigmaYaw);
+    const double f = b == a + 1 ? 1.0 : loop_noise;
+    edge.T_a_b.x_m += f * noise.Gaussian(kSigmaXy);
+    edge.T_a_b.y_m += f * noise.Gaussian(kSigmaXy);
+    edge.T_a_b.yaw_rad += f * noise.Gaussian(kSigmaYaw);
     edge.information = information;
     p.graph.edges.push_back(edge);
     p.is_false.push_back(false);
@@ -274,6 +279,81 @@ TEST_CASE("a false group accepted under pessimistic covariances is rejected once
   REQUIRE(defaults.ok());
   CHECK(defaults.value().passes == 1);
   CHECK(Count(p, defaults.value()).false_accepted == Count(p, uncalibrated.value()).false_accepted);
+}
+
+// Step 7 (variance components). The B25b pattern: the odometry's covariances pessimistic
+// (sigmas claimed 2x the noise), the loops' optimistic (their noise 4x the odometry's, so
+// 2x their claimed sigmas), and a group of 6 false loops aliased by 0.4 m on lap 4. DCS
+// with the file's information rejects a third of the true loops; the variance components
+// of its accepted set weaken the loops against the odometry (the truth: x 1/16) and the
+// rounds take every true loop in, the false group still out.
+TEST_CASE("variance components raise the recall of loops whose covariances are too optimistic") {
+  const Pessimistic p = MakePessimistic(4, 2.0, 6, 120, 0.4, 0, 4.0);
+  auto dcs = OptimizeRobust(p.graph, OptimizerParams{}, RobustParams{});
+  REQUIRE(dcs.ok());
+  const Counts before = Count(p, dcs.value());
+  CHECK(before.true_loops == 114);
+  CHECK(before.true_accepted < 0.7 * before.true_loops);  // 72 at the time of writing
+  CHECK(before.false_accepted == 0);
+  CHECK(dcs.value().vce_rounds == 0);
+  RobustParams params;
+  params.vce_iterations = 3;  // 6 rounds, the stop at the gate's value: the defaults
+  auto vce = OptimizeRobust(p.graph, OptimizerParams{}, params);
+  REQUIRE(vce.ok());
+  const Counts after = Count(p, vce.value());
+  CHECK(after.true_accepted == after.true_loops);
+  CHECK(after.false_accepted == 0);
+  CHECK(vce.value().vce_rounds == 6);
+  CHECK_FALSE(vce.value().vce_stopped);
+  CHECK(vce.value().loop_weight > 1.0 / 16.0 / 2.0);  // 0.109 at the time of writing
+  CHECK(vce.value().loop_weight < 0.25);
+  REQUIRE(vce.value().round_loop_weight.size() == 6);
+  CHECK(vce.value().round_loop_weight.back() == vce.value().loop_weight);
+  CHECK(vce.value().vce.size() == 18);  // 3 iterations in each of 6 rounds
+  CHECK(PositionRms(vce.value().optimized.graph, p.truth) <= PositionRms(dcs.value().optimized.graph, p.truth));
+}
+
+// A miss, kept as one: with honest odometry the accepted loops (the subset that passed the
+// chi2 gate) look better than the odometry, so the ratio strengthens them although their
+// covariances are 2x too optimistic, and recall falls; the stop rule fires (the loops'
+// variance factor at their grown weight reaches 1) but later than it would need to.
+TEST_CASE("variance components strengthen optimistic loops when the odometry is honest") {
+  const Pessimistic p = MakePessimistic(4, 1.0, 0, 125, 0.0, 0, 2.0);
+  auto dcs = OptimizeRobust(p.graph, OptimizerParams{}, RobustParams{});
+  REQUIRE(dcs.ok());
+  RobustParams unstopped;
+  unstopped.vce_iterations = 3;
+  unstopped.vce_stop = false;
+  auto vce = OptimizeRobust(p.graph, OptimizerParams{}, unstopped);
+  REQUIRE(vce.ok());
+  CHECK(vce.value().loop_weight > 1.0);  // 18.5 at the time of writing
+  CHECK(Count(p, vce.value()).true_accepted <= Count(p, dcs.value()).true_accepted);  // 62 vs 66 of 120
+  RobustParams stopped;
+  stopped.vce_iterations = 3;
+  auto s = OptimizeRobust(p.graph, OptimizerParams{}, stopped);
+  REQUIRE(s.ok());
+  CHECK(s.value().vce_stopped);
+  CHECK(s.value().vce_stop_threshold == VceStopVarianceFactor(11.345));
+  CHECK(s.value().vce_rounds < 6);  // 3
+  CHECK(Count(p, s.value()).true_accepted < Count(p, dcs.value()).true_accepted);  // 49
+}
+
+TEST_CASE("the stop rule's gate value and step 7's params") {
+  // E[chi2_3 | chi2_3 <= 11.345] / 3 = P(chi2_5 <= 11.345) / 0.99.
+  CHECK(VceStopVarianceFactor(11.345) == Approx(0.96469).epsilon(1e-4));
+  CHECK(VceStopVarianceFactor(1e3) == Approx(1.0).epsilon(1e-9));
+  CHECK(VceStopVarianceFactor(1.0) < VceStopVarianceFactor(11.345));
+  RobustParams params;
+  std::string why;
+  params.vce_iterations = -1;
+  CHECK_FALSE(params.IsValid(&why));
+  CHECK(why == "vce_iterations must be in 0..100");
+  params = RobustParams{};
+  params.vce_rounds_max = 0;
+  CHECK_FALSE(params.IsValid(&why));
+  params = RobustParams{};
+  params.vce_stop_variance_factor = -1.0;
+  CHECK_FALSE(params.IsValid(&why));
 }
 
 }  // namespace
