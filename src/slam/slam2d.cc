@@ -34,6 +34,14 @@ PointCloud2 NearPoints(const PointCloud2& cloud_base, const MountPose& T_base_se
   return near;
 }
 
+// The median of the values (a copy is partially sorted; deterministic for any order of ties
+// since equal doubles are interchangeable).
+double Median(std::vector<double> values) {
+  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), middle, values.end());
+  return *middle;
+}
+
 }  // namespace
 
 bool Slam2dParams::IsValid(std::string* why) const {
@@ -45,6 +53,10 @@ bool Slam2dParams::IsValid(std::string* why) const {
   if (!(reference_normal_span_m >= 0.0)) return fail("slam2d.reference_normal_span_m must be >= 0");
   if (!(key_distance_m >= 0.0) || !(key_yaw_rad >= 0.0)) return fail("slam2d key thresholds must be >= 0");
   if (!(guess_speed_mps_max >= 0.0)) return fail("slam2d.guess_speed_mps_max must be >= 0");
+  if (guess_median_scans < 1 || guess_median_scans > 99) return fail("slam2d.guess_median_scans must be in 1..99");
+  if (!(relocalize_yaw_rad >= 0.0 && relocalize_yaw_rad <= 3.1416) || !(relocalize_xy_m > 0.0)) {
+    return fail("slam2d.relocalize_yaw_rad must be in [0, pi] and relocalize_xy_m > 0");
+  }
   if (!(local_map_distance_m > 0.0)) return fail("slam2d.local_map_distance_m must be > 0");
   if (local_map_key_scans_max < 1) return fail("slam2d.local_map_key_scans_max must be >= 1");
   if (!(local_map_voxel_m > 0.0)) return fail("slam2d.local_map_voxel_m must be > 0");
@@ -101,6 +113,15 @@ Pose2 Slam2d::GuessIncrement(TimeUs time_us) const {
   // for a vehicle at 0.35 m/s). Not scaled by the scan intervals' ratio: irregular CARMEN
   // stamps (mit-csail) made that worse (docs/notes-sim-slam.md "Session 9 (lead)").
   Pose2 increment = increment_previous_;
+  if (params_.guess_median_scans > 1 && static_cast<std::int64_t>(increments_recent_.size()) >= params_.guess_median_scans) {
+    std::vector<double> x, y, yaw;
+    for (const Pose2& step : increments_recent_) {
+      x.push_back(step.x_m);
+      y.push_back(step.y_m);
+      yaw.push_back(step.yaw_rad);
+    }
+    increment = Pose2{Median(x), Median(y), Median(yaw)};
+  }
   if (scans_.empty()) return increment;
   const double step_max_m = params_.guess_speed_mps_max * 1e-6 * static_cast<double>(time_us - scans_.back().time_us);
   const double step_m = std::hypot(increment.x_m, increment.y_m);
@@ -140,14 +161,6 @@ Matrix3 Slam2d::OdometryInformation(const Pose2& increment) const {
 }
 
 namespace {
-// The median of the values (a copy is partially sorted; deterministic for any order of ties
-// since equal doubles are interchangeable).
-double Median(std::vector<double> values) {
-  const auto middle = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
-  std::nth_element(values.begin(), middle, values.end());
-  return *middle;
-}
-
 // Appends `value` to a window of at most `window` values, overwriting the oldest once full
 // (`next` is the slot to overwrite).
 void PushWindowed(double value, std::size_t window, std::size_t next, std::vector<double>* values) {
@@ -215,6 +228,7 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
   const PointCloud2 cloud_base = ScanToPointCloud(scan, T_base_sensor);
   ++stats_.scans;
   Pose2 T_front_base;
+  const bool guess_from_odometry = GuessFromOdometry();
   if (!T_front_previous_) {
     T_front_base = Pose2{};  // the first scan defines the map frame
   } else {
@@ -225,8 +239,24 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
     // With odometry, its increment is the prior: along what the scan leaves open it wins.
     const Matrix3 prior = params_.odometry_prior && GuessFromOdometry() ? OdometryInformation(increment_guess)
                                                                          : Matrix3::Zero().eval();
-    const ScanMatchResult match =
+    ScanMatchResult match =
         MatchScansWithPrior(*reference_model_, cloud_base, Between(T_front_key, T_front_guess), prior, params_.matcher);
+    if ((!match.ok() || match.inlier_fraction < params_.matcher.poor_fit_inlier_fraction) && !guess_from_odometry &&
+        params_.relocalize_yaw_rad > 0.0) {
+      // Without odometry, a failed or poor match: the guess repeated a motion that changed
+      // (Intel: a glitch scan 30-45 degrees off, then back). Search again around the newest
+      // key scan, wide in yaw, ICP from the best pose of that window; the better fit wins.
+      ScanMatchParams wide = params_.matcher;
+      wide.correlative_always = true;
+      wide.correlative.window_yaw_rad = params_.relocalize_yaw_rad;
+      wide.correlative.window_xy_m = params_.relocalize_xy_m;
+      ScanMatchResult retry = MatchScansWithPrior(*reference_model_, cloud_base, Pose2{}, Matrix3::Zero(), wide);
+      ++stats_.relocalizations;
+      if (retry.ok() && (!match.ok() || retry.inlier_fraction > match.inlier_fraction)) {
+        match = std::move(retry);
+        ++stats_.relocalized;
+      }
+    }
     if (params_.odometry_calibration && GuessFromOdometry()) {
       Calibrate(increment_guess, Between(*T_front_previous_, T_front_key * match.T_ref_scan_alone), match);
     }
@@ -242,6 +272,8 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
       ++stats_.fallbacks;
     }
     increment_previous_ = Between(*T_front_previous_, T_front_base);
+    increments_recent_.push_back(increment_previous_);
+    while (static_cast<std::int64_t>(increments_recent_.size()) > params_.guess_median_scans) increments_recent_.pop_front();
     maps_.back().distance_m += std::hypot(increment_previous_.x_m, increment_previous_.y_m);
   }
   T_front_previous_ = T_front_base;
@@ -259,7 +291,10 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
     }
   }
   // Step 3: key scans feed both the matching reference and the local map.
-  if (key_scans_.empty() || IsKeyScan(T_front_base) || update.new_local_map) {
+  // Without odometry a failed match's pose is only the guess: not a key scan (it would
+  // misplace the reference later scans are matched against), unless it anchors a new map.
+  const bool unmatched = update.odometry_fallback && !guess_from_odometry && params_.skip_failed_key_scans;
+  if (key_scans_.empty() || (IsKeyScan(T_front_base) && !unmatched) || update.new_local_map) {
     AddKeyScan(T_front_base, cloud_base);
     LocalMap& map = maps_.back();
     const PointCloud2 near = NearPoints(cloud_base, T_base_sensor, params_.local_map_range_m_max);

@@ -54,6 +54,21 @@ struct Slam2dParams {
   double key_distance_m = 0.1;             // motion that makes a new key scan...
   double key_yaw_rad = 0.05;               // ...or this rotation (~3 degrees)
   double guess_speed_mps_max = 2.0;        // without odometry: the constant-velocity guess's bound
+  // Without odometry, the constant-velocity guess is the per-component median of the last
+  // guess_median_scans increments, not the last one alone: one glitch scan (Intel: a scan
+  // 30-45 degrees off between two on course) or one wrong match is not repeated. 1: the last.
+  std::int64_t guess_median_scans = 3;
+  // Without odometry, a failed match is retried once from a correlative search centred on
+  // the newest key scan (zero motion from it), over +-relocalize_yaw_rad and
+  // +-relocalize_xy_m: the constant-velocity guess is wrong exactly when the motion changed
+  // (a turn reversing, a stop), and repeating a failed guess scan after scan runs away
+  // (fr-clinic, Intel: docs/notes-slam-accuracy.md, session 11). 0: no retry.
+  double relocalize_yaw_rad = 1.5;
+  double relocalize_xy_m = 0.6;
+  // Without odometry, a scan whose match failed joins neither the matching reference nor the
+  // local map: its pose is only the guess, and as a key scan it would misplace the reference
+  // every later scan is matched against.
+  bool skip_failed_key_scans = true;
   // Path length of one local map: the (and the paper's) 5 m. Shorter maps measured
   // better on the real logs (session 10, with the loop and odometry-edge settings of
   // fixtures/params/slam-2.5m-maps.yaml: Intel 0.0455 -> 0.0370 m, fr079 0.0704 -> 0.0666,
@@ -150,6 +165,10 @@ struct Slam2dParams {
     v.Field("reference_normals_per_scan", reference_normals_per_scan, "", "fit each key scan's line normals on its own points before stacking");
     v.Field("reference_normal_span_m", reference_normal_span_m, "m", "per-scan normals: smallest span of a normal's neighbourhood; 0 = normal_neighbors points");
     v.Field("guess_speed_mps_max", guess_speed_mps_max, "m/s", "bound of the constant-velocity guess (no odometry); 0 = none");
+    v.Field("guess_median_scans", guess_median_scans, "", "no odometry: the guess is the median of this many last increments");
+    v.Field("relocalize_yaw_rad", relocalize_yaw_rad, "rad", "no odometry: yaw half-window of the re-search after a failed match; 0 = none");
+    v.Field("relocalize_xy_m", relocalize_xy_m, "m", "no odometry: x-y half-window of the re-search after a failed match");
+    v.Field("skip_failed_key_scans", skip_failed_key_scans, "", "no odometry: a failed match never becomes a key scan");
     v.Field("key_distance_m", key_distance_m, "m", "motion from the last key scan that makes a key scan");
     v.Field("key_yaw_rad", key_yaw_rad, "rad", "rotation from the last key scan that makes a key scan");
     v.Field("local_map_distance_m", local_map_distance_m, "m", "path length of one local map");
@@ -219,6 +238,8 @@ struct Slam2dStats {
   std::int64_t scans = 0;
   std::int64_t matched = 0;
   std::int64_t fallbacks = 0;
+  std::int64_t relocalizations = 0;  // no odometry: failed matches searched again (relocalize_*)
+  std::int64_t relocalized = 0;      // ... of which the wide search matched
   std::int64_t degenerate = 0;
   std::int64_t local_maps = 0;
   std::int64_t loop_candidates = 0;
@@ -299,6 +320,7 @@ class Slam2d {
   // Front end (scan matching), in its own uncorrected frame.
   std::optional<Pose2> T_front_previous_;
   Pose2 increment_previous_;       // T_prev_scan, for the constant-velocity guess
+  std::deque<Pose2> increments_recent_;  // the last guess_median_scans increments (no odometry)
   std::deque<KeyScan> key_scans_;  // newest at the back, at most recent_scans
   PointCloud2 reference_;          // key scans in the newest key scan's frame
   // reference_ prepared for matching (tree, normals): it changes only at key scans, and
