@@ -252,7 +252,7 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
       wide.correlative.window_xy_m = params_.relocalize_xy_m;
       ScanMatchResult retry = MatchScansWithPrior(*reference_model_, cloud_base, Pose2{}, Matrix3::Zero(), wide);
       ++stats_.relocalizations;
-      if (retry.ok() && (!match.ok() || retry.inlier_fraction > match.inlier_fraction)) {
+      if (retry.ok() && !retry.degenerate && (!match.ok() || retry.inlier_fraction > match.inlier_fraction)) {
         match = std::move(retry);
         ++stats_.relocalized;
       }
@@ -260,7 +260,13 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
     if (params_.odometry_calibration && GuessFromOdometry()) {
       Calibrate(increment_guess, Between(*T_front_previous_, T_front_key * match.T_ref_scan_alone), match);
     }
-    if (match.ok()) {
+    bool poor_jump = false;
+    if (match.ok() && !guess_from_odometry && params_.poor_jump_m > 0.0 &&
+        match.inlier_fraction < params_.matcher.poor_fit_inlier_fraction) {
+      const Pose2 departure = Between(T_front_guess, T_front_key * match.T_ref_scan);
+      poor_jump = std::hypot(departure.x_m, departure.y_m) > params_.poor_jump_m;
+    }
+    if (match.ok() && !poor_jump) {
       T_front_base = T_front_key * match.T_ref_scan;
       update.matched = true;
       update.degenerate = match.degenerate;

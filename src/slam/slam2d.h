@@ -69,6 +69,10 @@ struct Slam2dParams {
   // local map: its pose is only the guess, and as a key scan it would misplace the reference
   // every later scan is matched against.
   bool skip_failed_key_scans = true;
+  // Without odometry, a match still fitting poorly (inlier share below
+  // matcher.poor_fit_inlier_fraction) that lands farther than poor_jump_m from the guess
+  // counts as failed: the guess is used instead. 0: off.
+  double poor_jump_m = 0.3;
   // Path length of one local map: the (and the paper's) 5 m. Shorter maps measured
   // better on the real logs (session 10, with the loop and odometry-edge settings of
   // fixtures/params/slam-2.5m-maps.yaml: Intel 0.0455 -> 0.0370 m, fr079 0.0704 -> 0.0666,
@@ -168,6 +172,7 @@ struct Slam2dParams {
     v.Field("guess_median_scans", guess_median_scans, "", "no odometry: the guess is the median of this many last increments");
     v.Field("relocalize_yaw_rad", relocalize_yaw_rad, "rad", "no odometry: yaw half-window of the re-search after a failed match; 0 = none");
     v.Field("relocalize_xy_m", relocalize_xy_m, "m", "no odometry: x-y half-window of the re-search after a failed match");
+    v.Field("poor_jump_m", poor_jump_m, "m", "no odometry: a poor match farther than this from the guess fails; 0 = never");
     v.Field("skip_failed_key_scans", skip_failed_key_scans, "", "no odometry: a failed match never becomes a key scan");
     v.Field("key_distance_m", key_distance_m, "m", "motion from the last key scan that makes a key scan");
     v.Field("key_yaw_rad", key_yaw_rad, "rad", "rotation from the last key scan that makes a key scan");
