@@ -4,7 +4,9 @@
 // hold the weak axis near it, so one badly registered step (0.1-0.2 m a scan, 10-15 m/s)
 // was repeated on and on: 94 local maps (470 m of path) for a truth path of 79 m, ATE 74.8 m
 // aligned. Slam2dParams::guess_speed_mps_max bounds the guess at 2 m/s: 9.2 m, still a miss
-// against the issue's 0.2 m (the front end's sampling bias: docs/notes-sim-slam.md).
+// against the issue's 0.2 m (the front end's sampling bias: docs/notes-sim-slam.md). Since
+// session 11 the guess is the median of the last three steps (guess_median_scans), which
+// alone stops the runaway; the runaway case keeps the old guess (guess_median_scans 1).
 #include <catch2/catch.hpp>
 
 #include <cstdlib>
@@ -29,10 +31,11 @@ struct LaserOnlyFigures {
 };
 
 LaserOnlyFigures MapLaserOnly(const FrameLogContents& log, const std::vector<StampedPose>& truth,
-                              double guess_speed_mps_max) {
+                              double guess_speed_mps_max, std::int64_t guess_median_scans) {
   slam::Slam2dParams params;
   params.use_odometry = false;
   params.guess_speed_mps_max = guess_speed_mps_max;
+  params.guess_median_scans = guess_median_scans;
   slam::Slam2d slam(params);
   const SensorInfo* laser = nullptr;  // the first laser's: the horizontal one
   for (const Frame& frame : log.frames) {
@@ -71,13 +74,19 @@ TEST_CASE("laser-only SLAM on no_odometry's log does not run away along the drif
   Outcome<std::vector<StampedPose>> truth = ParseTum(truth_text.value(), kTruthFile);
   REQUIRE(truth.ok());
 
-  const LaserOnlyFigures unbounded = MapLaserOnly(log.value(), truth.value(), 0.0);
-  const LaserOnlyFigures bounded = MapLaserOnly(log.value(), truth.value(), 2.0);
+  // The guess before session 11 (the last step alone), unbounded: the runaway.
+  const LaserOnlyFigures unbounded = MapLaserOnly(log.value(), truth.value(), 0.0, 1);
+  const LaserOnlyFigures bounded = MapLaserOnly(log.value(), truth.value(), 2.0, 3);
+  // Session 11: the guess is the median of the last 3 steps; unbounded too.
+  const LaserOnlyFigures median = MapLaserOnly(log.value(), truth.value(), 0.0, 3);
   INFO("ATE aligned: unbounded " << unbounded.ate_aligned_m << " m (" << unbounded.local_maps
                                  << " local maps), bounded " << bounded.ate_aligned_m << " m ("
-                                 << bounded.local_maps << " local maps); truth path 79 m");
+                                 << bounded.local_maps << " local maps), median guess unbounded "
+                                 << median.ate_aligned_m << " m (" << median.local_maps
+                                 << " local maps); truth path 79 m");
   // The case is what it claims: unbounded, the estimate runs away (measured 74.8 m, 94 maps
-  // of 5 m; with session 10's 2.5 m maps 88.0 m, 285 maps).
+  // of 5 m; with session 10's 2.5 m maps 88.0 m, 285 maps; since session 11's re-search
+  // and failed scans kept out of the reference, 47.7 m, 100 maps of 5 m).
   CHECK(unbounded.ate_aligned_m > 40.0);
   // Local maps stand for path length: 5 m each before session 10, 2.5 m since.
   const double map_m = slam::Slam2dParams{}.local_map_distance_m;
@@ -87,6 +96,11 @@ TEST_CASE("laser-only SLAM on no_odometry's log does not run away along the drif
   // issue's 0.2 m, held here as a bound against the runaway coming back.
   CHECK(bounded.ate_aligned_m < 15.0);
   CHECK(static_cast<double>(bounded.local_maps) * map_m < 150.0);
+  // The median of three alone stops the runaway, without the bound: one badly registered
+  // step is outvoted by the two before it (session 11, measured 6.06 m, 22 maps of 5 m; the
+  // bounded default 9.54 m, 19 maps).
+  CHECK(median.ate_aligned_m < 15.0);
+  CHECK(static_cast<double>(median.local_maps) * map_m < 150.0);
 }
 
 }  // namespace adit::run
