@@ -8,9 +8,11 @@
 //
 // Per scan (AddScan):
 //   1. Guess: the odometry increment since the previous scan; without odometry, the
-//      previous scan's increment (constant velocity).
+//      median of the last three scans' increments (constant velocity).
 //   2. Match the scan against the last recent_scans key scans stacked in the newest key
-//      scan's frame. A failed match falls back on the guess and is flagged.
+//      scan's frame. A failed match falls back on the guess and is flagged. Without
+//      odometry a failed or poor match is first searched again, wide in yaw, around the
+//      newest key scan, and a failed scan never becomes a key scan.
 //   3. Key scan: when the scan moved key_distance_m or turned key_yaw_rad from the last key
 //      scan it joins the recent scans and the current local map's points.
 //   4. Local map: when the current map spans local_map_distance_m of path (or holds
@@ -58,7 +60,8 @@ struct Slam2dParams {
   // guess_median_scans increments, not the last one alone: one glitch scan (Intel: a scan
   // 30-45 degrees off between two on course) or one wrong match is not repeated. 1: the last.
   std::int64_t guess_median_scans = 3;
-  // Without odometry, a failed match is retried once from a correlative search centred on
+  // Without odometry, a failed or poor match (inlier share below the matcher's
+  // poor_fit_inlier_fraction) is retried once from a correlative search centred on
   // the newest key scan (zero motion from it), over +-relocalize_yaw_rad and
   // +-relocalize_xy_m: the constant-velocity guess is wrong exactly when the motion changed
   // (a turn reversing, a stop), and repeating a failed guess scan after scan runs away
@@ -170,8 +173,8 @@ struct Slam2dParams {
     v.Field("reference_normal_span_m", reference_normal_span_m, "m", "per-scan normals: smallest span of a normal's neighbourhood; 0 = normal_neighbors points");
     v.Field("guess_speed_mps_max", guess_speed_mps_max, "m/s", "bound of the constant-velocity guess (no odometry); 0 = none");
     v.Field("guess_median_scans", guess_median_scans, "", "no odometry: the guess is the median of this many last increments");
-    v.Field("relocalize_yaw_rad", relocalize_yaw_rad, "rad", "no odometry: yaw half-window of the re-search after a failed match; 0 = none");
-    v.Field("relocalize_xy_m", relocalize_xy_m, "m", "no odometry: x-y half-window of the re-search after a failed match");
+    v.Field("relocalize_yaw_rad", relocalize_yaw_rad, "rad", "no odometry: yaw half-window of the re-search after a failed or poor match; 0 = none");
+    v.Field("relocalize_xy_m", relocalize_xy_m, "m", "no odometry: x-y half-window of the re-search after a failed or poor match");
     v.Field("poor_jump_m", poor_jump_m, "m", "no odometry: a poor match farther than this from the guess fails; 0 = never");
     v.Field("skip_failed_key_scans", skip_failed_key_scans, "", "no odometry: a failed match never becomes a key scan");
     v.Field("key_distance_m", key_distance_m, "m", "motion from the last key scan that makes a key scan");
@@ -243,7 +246,7 @@ struct Slam2dStats {
   std::int64_t scans = 0;
   std::int64_t matched = 0;
   std::int64_t fallbacks = 0;
-  std::int64_t relocalizations = 0;  // no odometry: failed matches searched again (relocalize_*)
+  std::int64_t relocalizations = 0;  // no odometry: failed or poor matches searched again (relocalize_*)
   std::int64_t relocalized = 0;      // ... of which the wide search matched
   std::int64_t degenerate = 0;
   std::int64_t local_maps = 0;
