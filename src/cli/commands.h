@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace adit::cli {
 
@@ -49,6 +50,8 @@ struct MapArgs {
   bool no_grid = false;          // skip the occupancy grid
   bool quiet = false;            // no progress on stderr
   std::string params_path;       // core params YAML; its slam section is used (empty: defaults)
+  bool refine_scans = false;     // scan-level refinement after SLAM (slam/scan_refinement.h)
+  std::vector<std::string> refine_params;  // NAME=VALUE overrides of ScanRefinementParams
 };
 int RunMap(const MapArgs& args);
 

@@ -65,6 +65,8 @@ int main(int argc, char** argv) {
   map->add_flag("--no-grid", map_args.no_grid, "do not render the occupancy grid");
   map->add_flag("--quiet", map_args.quiet, "no progress on stderr");
   map->add_option("--params", map_args.params_path, "the core's YAML params file (as adit replay's); its slam section is used")->check(CLI::ExistingFile);
+  map->add_flag("--refine-scans", map_args.refine_scans, "refine every key scan's pose in a scan-level pose graph with cross-pass scan matches (slam/scan_refinement.h)");
+  map->add_option("--refine-param", map_args.refine_params, "NAME=VALUE: a scan refinement parameter (e.g. match_every=3, matcher.iterations_max=20); implies --refine-scans");
 
   CLI::App* eval = app.add_subcommand("eval", "evaluate trajectories");
   eval->require_subcommand(1);

@@ -23,6 +23,7 @@
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <vector>
@@ -39,7 +40,9 @@
 #include "io/json_writer.h"
 #include "io/map_writers.h"
 #include "slam/occupancy_grid.h"
+#include "base/params.h"
 #include "slam/pose_graph_io.h"
+#include "slam/scan_refinement.h"
 #include "slam/slam2d.h"
 #ifdef ADIT_HAVE_ROSBAG
 #include "rosbag/bag_reader.h"
@@ -135,6 +138,7 @@ struct MapRun {
   slam::PoseGraph graph;
   std::string summary;
   std::string loop_closures;  // one JSON line per candidate matched
+  std::string refinement_edges;  // --refine-scans: one JSON line per cross-pass edge
 };
 
 // Feeds every frame to Slam2d in log order, with progress every 10 % on stderr.
@@ -162,7 +166,7 @@ MapRun RunSlam(const LoadedLog& log, int laser_id, int odom_id, const slam::Slam
   // route that ends where it began closes only here), before any output is written.
   slam.Finish();
   const slam::Slam2dStats& st = slam.stats();
-  MapRun run{slam.Trajectory(), slam.graph(), "", ""};
+  MapRun run{slam.Trajectory(), slam.graph(), "", "", ""};
   for (const slam::LoopClosureEvent& e : slam.loop_closure_events()) {
     run.loop_closures += JsonLine()
                              .Int("t_us", e.time_us)
@@ -350,6 +354,94 @@ int Fail(const std::string& message, int code) {
   return code;
 }
 
+// `--refine-param NAME=VALUE` (NAME dotted through groups, as `adit params print` shows).
+Status SetParam(ParamGroup* group, const std::string& assignment) {
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos) return Error{"--refine-param " + assignment + ": expected NAME=VALUE"};
+  std::string name = assignment.substr(0, eq);
+  const std::string value = assignment.substr(eq + 1);
+  for (std::size_t dot = name.find('.'); dot != std::string::npos; dot = name.find('.')) {
+    const std::string head = name.substr(0, dot);
+    ParamGroup* sub = nullptr;
+    for (ParamGroup& g : group->groups) sub = g.key == head ? &g : sub;
+    if (sub == nullptr) return Error{"--refine-param " + assignment + ": no group " + head};
+    group = sub;
+    name = name.substr(dot + 1);
+  }
+  for (ParamField& f : group->fields) {
+    if (f.key != name) continue;
+    char* end = nullptr;
+    if (f.type == ParamType::kBool) {
+      if (value != "true" && value != "false") return Error{"--refine-param " + assignment + ": expected true or false"};
+      *static_cast<bool*>(f.value) = value == "true";
+      return std::nullopt;
+    }
+    if (f.type == ParamType::kInt64) {
+      const long long v = std::strtoll(value.c_str(), &end, 10);
+      if (value.empty() || *end != '\0') return Error{"--refine-param " + assignment + ": expected an integer"};
+      *static_cast<std::int64_t*>(f.value) = v;
+      return std::nullopt;
+    }
+    const double v = std::strtod(value.c_str(), &end);
+    if (value.empty() || *end != '\0') return Error{"--refine-param " + assignment + ": expected a number"};
+    *static_cast<double*>(f.value) = v;
+    return std::nullopt;
+  }
+  return Error{"--refine-param " + assignment + ": no parameter " + name};
+}
+
+// Scan-level refinement of run->trajectory (slam/scan_refinement.h); its counts go into the
+// summary as "scan_refinement".
+void RefineRun(const LoadedLog& log, int laser_id, const slam::ScanRefinementParams& params, bool quiet, MapRun* run) {
+  const SensorInfo* laser = log.sensors.Find(static_cast<std::uint16_t>(laser_id));
+  std::vector<slam::RefinementScan> scans;
+  scans.reserve(run->trajectory.size());
+  for (const Frame& frame : log.frames) {
+    const auto* s = std::get_if<LaserScan>(&frame.data);
+    if (s != nullptr && s->sensor_id == laser_id) scans.push_back({s, laser->T_base_sensor});
+  }
+  if (scans.size() != run->trajectory.size()) return;  // --odometry-only with odd logs: nothing to refine
+  const Clock::time_point start = Clock::now();
+  slam::ScanRefinementResult refined = slam::RefineScans(run->trajectory, scans, params);
+  const slam::ScanRefinementStats& st = refined.stats;
+  if (!quiet) {
+    std::fprintf(stderr,
+                 "adit map: scan refinement: %lld key scans, %lld pairs matched, %lld edges (%lld kept), rejected "
+                 "%lld match / %lld inliers / %lld correction, mean change %.4f m %.4f rad, %s, %.2f s\n",
+                 static_cast<long long>(st.key_scans), static_cast<long long>(st.candidates),
+                 static_cast<long long>(st.cross_edges), static_cast<long long>(st.cross_accepted),
+                 static_cast<long long>(st.rejected_match), static_cast<long long>(st.rejected_inliers),
+                 static_cast<long long>(st.rejected_correction), st.mean_correction_m, st.mean_correction_rad,
+                 st.applied ? "applied" : (st.failure.empty() ? "not applied" : st.failure.c_str()), SecondsSince(start));
+  }
+  const std::string object = JsonLine()
+                                 .Int("key_scans", st.key_scans)
+                                 .Int("candidates", st.candidates)
+                                 .Int("cross_edges", st.cross_edges)
+                                 .Int("cross_accepted", st.cross_accepted)
+                                 .Int("cloud_points", st.cloud_points)
+                                 .Num("mean_correction_m", st.mean_correction_m)
+                                 .Num("mean_correction_rad", st.mean_correction_rad)
+                                 .Bool("applied", st.applied)
+                                 .Str("failure", st.failure)
+                                 .Finish();
+  std::string& summary = run->summary;
+  if (summary.size() >= 2 && summary.compare(summary.size() - 2, 2, "}\n") == 0) {
+    summary.insert(summary.size() - 2, ",\"scan_refinement\":" + object.substr(0, object.size() - 1));
+  }
+  run->trajectory = std::move(refined.trajectory);
+  for (const slam::CrossEdgeRecord& e : refined.cross_edges) {
+    run->refinement_edges += JsonLine()
+                                 .Int("from_us", e.from_us)
+                                 .Int("to_us", e.to_us)
+                                 .Num("correction_m", e.correction_m)
+                                 .Num("correction_rad", e.correction_rad)
+                                 .Num("inlier_fraction", e.inlier_fraction)
+                                 .Bool("degenerate", e.degenerate)
+                                 .Finish();
+  }
+}
+
 }  // namespace
 
 int RunMap(const MapArgs& args) {
@@ -378,6 +470,16 @@ int RunMap(const MapArgs& args) {
     params.use_odometry = params.use_odometry && !args.no_odometry && odom_id >= 0;
     params.loop_closure.enabled = params.loop_closure.enabled && !args.no_loop_closure;
     run = RunSlam(log.value(), laser_id, odom_id, params, args.quiet);
+    if (args.refine_scans || !args.refine_params.empty()) {
+      slam::ScanRefinementParams refine;
+      ParamGroup tree = DescribeParams(refine, "scan_refinement");
+      for (const std::string& a : args.refine_params) {
+        if (Status s = SetParam(&tree, a)) return Fail(s->message, 1);
+      }
+      std::string why;
+      if (!refine.IsValid(&why)) return Fail(why, 1);
+      RefineRun(log.value(), laser_id, refine, args.quiet, &run);
+    }
   }
   const double slam_s = SecondsSince(slam_start);
 #ifdef ADIT_HAVE_MAPPING
@@ -397,6 +499,9 @@ int RunMap(const MapArgs& args) {
   }
   if (Status s = WriteFileAtomic(args.out_dir + "/summary.json", run.summary)) return Fail(s->message, 2);
   if (Status s = WriteFileAtomic(args.out_dir + "/loop_closures.jsonl", run.loop_closures)) return Fail(s->message, 2);
+  if (args.refine_scans || !args.refine_params.empty()) {
+    if (Status s = WriteFileAtomic(args.out_dir + "/scan_edges.jsonl", run.refinement_edges)) return Fail(s->message, 2);
+  }
   const Clock::time_point grid_start = Clock::now();
   if (!args.no_grid) {
     if (Status s = WriteGrid(log.value(), laser_id, run.trajectory, args.out_dir)) return Fail(s->message, 2);

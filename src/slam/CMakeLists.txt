@@ -12,6 +12,7 @@ add_library(adit_slam STATIC
   pose_graph_io.cc
   pose_graph_optimizer.cc
   robust_optimizer.cc
+  scan_refinement.cc
   relations_eval.cc
   slam2d.cc
   trajectory_error.cc

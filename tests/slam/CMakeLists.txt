@@ -17,6 +17,10 @@ adit_add_test(slam2d_test
 adit_add_test(robust_optimizer_test
   robust_optimizer_test.cc
   LIBS adit_slam)
+# Scan-level refinement after 2-D SLAM (`adit map --refine-scans`): a two-pass ring.
+adit_add_test(scan_refinement_test
+  scan_refinement_test.cc
+  LIBS adit_slam)
 # Absolute trajectory error (ATE) against ground truth (`adit eval trajectory`).
 adit_add_test(trajectory_error_test
   trajectory_error_test.cc

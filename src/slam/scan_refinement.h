@@ -1,0 +1,153 @@
+// Scan-level refinement after Slam2d::Finish (offline, opt-in: `adit map --refine-scans`):
+// every key scan's pose is refined in a pose graph of scans, with constraints between scans
+// of different passes at the same place. docs/slam2d.md, "Scan-level refinement";
+// docs/notes-slam-accuracy.md, session 11.
+//
+// Why: Slam2d's pose of a scan is its local map's optimised anchor times the front end's pose
+// in that map, so the front end's heading drift inside one map (~1.5 deg over 5 m on Intel)
+// goes straight into every relation between two passes, and edges between map anchors cannot
+// remove it. Cartographer optimises every scan node against the submaps; this is the same idea
+// on scans (as in F. Lu, E. Milios, "Globally consistent range scan alignment for environment
+// mapping", Autonomous Robots 1997: a network of scan poses with scan-to-scan constraints).
+//
+// Steps (numbers cited in the code):
+//   1. Nodes: the key scans of the finished trajectory (the first scan, then every scan that
+//      moved key_distance_m or turned key_yaw_rad from the last key scan), at their poses.
+//   2. Sequential edges between consecutive key scans: the current estimate's relative pose,
+//      with a sigma model growing with the step (constant + per metre + per radian).
+//   3. Cross-pass edges: every match_every-th key scan i is matched against key scans j < i
+//      of earlier passes (path length between them >= pass_path_m_min) within
+//      pair_distance_m_max and pair_yaw_rad_max: the reference is j's stack j-n..j+n placed
+//      with the current estimate, the guess the current relative pose, ICP without a
+//      correlative search. Accepted when converged, the inlier fraction is at least
+//      inlier_fraction_min and the correction at most correction_m_max / correction_rad_max;
+//      its information is the matcher's (degenerate directions stay weak) times
+//      information_scale. At most edges_per_scan_max edges per scan, to distinct passes
+//      (candidates of one pass: within pass_path_m_min of path from an already linked one).
+//   4. Optimise with slam/robust_optimizer.h (DCS on the cross-pass edges; the sequential
+//      edges are its odometry edges, |to - from| == 1), key scan 0 held fixed.
+//   5. Every scan's output pose: its nearest preceding key scan's refined pose times its
+//      original offset from that key scan.
+// No cross-pass edge accepted (or no key scans, or a failed optimisation): the output is the
+// input, byte for byte. Deterministic: ordered containers, fixed bounds, no clocks.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "base/frame.h"
+#include "io/map_writers.h"
+#include "slam/point_cloud2.h"
+#include "slam/pose_graph_optimizer.h"
+#include "slam/robust_optimizer.h"
+#include "slam/scan_matcher.h"
+
+namespace adit::slam {
+
+struct ScanRefinementParams {
+  double key_distance_m = 0.1;            // step 1: motion that makes a key scan...
+  double key_yaw_rad = 0.05;              // ...or this rotation
+  // Step 2's sigmas per key step of d metres and a radians: sigma = c + k d + r a.
+  double sequential_sigma_m = 0.002;
+  double sequential_sigma_m_per_m = 0.02;
+  double sequential_sigma_rad = 0.0005;
+  double sequential_sigma_rad_per_m = 0.005;
+  double sequential_sigma_rad_per_rad = 0.01;
+  std::int64_t match_every = 2;           // step 3: every k-th key scan is matched
+  double pass_path_m_min = 10.0;          // path length that makes another pass
+  double pair_distance_m_max = 2.0;       // candidate pair: this close...
+  double pair_yaw_rad_max = 1.2;          // ...and this aligned (69 deg)
+  std::int64_t reference_neighbors = 2;   // j-n..j+n in the reference stack
+  std::int64_t edges_per_scan_max = 2;    // cross-pass edges per matched scan
+  std::int64_t candidates_per_scan_max = 4;  // matches tried per scan at most
+  double inlier_fraction_min = 0.7;
+  double correction_m_max = 0.2;          // the estimate is already good to ~5 cm
+  double correction_rad_max = 0.05;
+  double information_scale = 1.0;         // multiple of the matcher's information
+  std::int64_t rounds = 1;                // steps 3-4 again from the refined estimate
+  bool robust = true;                     // step 4 with DCS, else plain LM
+  ScanMatchParams matcher;                // correlative search off (see the constructor)
+  OptimizerParams optimizer;
+  RobustParams robust_params;
+
+  ScanRefinementParams();
+  template <class V>
+  void VisitFields(V& v);
+  bool IsValid(std::string* why) const;
+};
+
+// One scan of the log: its laser data (not owned; must outlive RefineScans) and mount.
+struct RefinementScan {
+  const LaserScan* scan = nullptr;
+  MountPose T_base_sensor;
+};
+
+struct ScanRefinementStats {
+  std::int64_t key_scans = 0;
+  std::int64_t sequential_edges = 0;
+  std::int64_t candidates = 0;           // pairs matched
+  std::int64_t cross_edges = 0;          // matches accepted as edges
+  std::int64_t cross_accepted = 0;       // edges the robust optimiser kept (chi2 gate)
+  std::int64_t rejected_match = 0;       // failed or not converged
+  std::int64_t rejected_inliers = 0;
+  std::int64_t rejected_correction = 0;
+  double chi2_initial = 0.0;
+  double chi2_final = 0.0;
+  double mean_correction_m = 0.0;        // mean key-scan translation change
+  double mean_correction_rad = 0.0;      // mean |heading change|
+  std::int64_t cloud_points = 0;         // points held (memory: 16 bytes each plus normals)
+  std::int64_t rounds = 0;               // rounds that optimised
+  bool applied = false;                  // false: output = input
+  std::string failure;                   // why not applied, when it tried
+};
+
+// One cross-pass edge of the last round: the two scans (by their stamps) and the match.
+struct CrossEdgeRecord {
+  TimeUs from_us = 0;       // the earlier pass's scan j
+  TimeUs to_us = 0;         // scan i
+  double correction_m = 0;  // |translation| of the match's change of the estimate
+  double correction_rad = 0;
+  double inlier_fraction = 0;
+  bool degenerate = false;
+};
+
+struct ScanRefinementResult {
+  std::vector<StampedPose> trajectory;  // one pose per input scan
+  std::vector<CrossEdgeRecord> cross_edges;
+  ScanRefinementStats stats;
+};
+
+// `trajectory[i]` is scans[i]'s pose (Slam2d::Trajectory()); the sizes must match (checked).
+// params must be valid (checked).
+ScanRefinementResult RefineScans(const std::vector<StampedPose>& trajectory, const std::vector<RefinementScan>& scans,
+                                 const ScanRefinementParams& params);
+
+template <class V>
+void ScanRefinementParams::VisitFields(V& v) {
+  v.Field("key_distance_m", key_distance_m, "m", "motion from the last key scan that makes a key scan");
+  v.Field("key_yaw_rad", key_yaw_rad, "rad", "rotation from the last key scan that makes a key scan");
+  v.Field("sequential_sigma_m", sequential_sigma_m, "m", "sequential edge translation sigma, constant part");
+  v.Field("sequential_sigma_m_per_m", sequential_sigma_m_per_m, "m/m", "sequential edge translation sigma per metre");
+  v.Field("sequential_sigma_rad", sequential_sigma_rad, "rad", "sequential edge yaw sigma, constant part");
+  v.Field("sequential_sigma_rad_per_m", sequential_sigma_rad_per_m, "rad/m", "sequential edge yaw sigma per metre");
+  v.Field("sequential_sigma_rad_per_rad", sequential_sigma_rad_per_rad, "rad/rad", "sequential edge yaw sigma per radian");
+  v.Field("match_every", match_every, "", "every k-th key scan is matched across passes");
+  v.Field("pass_path_m_min", pass_path_m_min, "m", "path length between two scans of different passes");
+  v.Field("pair_distance_m_max", pair_distance_m_max, "m", "farthest cross-pass candidate");
+  v.Field("pair_yaw_rad_max", pair_yaw_rad_max, "rad", "largest heading difference of a candidate");
+  v.Field("reference_neighbors", reference_neighbors, "", "key scans either side of j in the reference stack");
+  v.Field("edges_per_scan_max", edges_per_scan_max, "", "cross-pass edges per matched scan at most");
+  v.Field("candidates_per_scan_max", candidates_per_scan_max, "", "cross-pass matches tried per scan at most");
+  v.Field("inlier_fraction_min", inlier_fraction_min, "", "fewest fitting points of an accepted match");
+  v.Field("correction_m_max", correction_m_max, "m", "largest translation correction of an accepted match");
+  v.Field("correction_rad_max", correction_rad_max, "rad", "largest heading correction of an accepted match");
+  v.Field("information_scale", information_scale, "", "multiple of the matcher's information on a cross-pass edge");
+  v.Field("rounds", rounds, "", "rounds of matching and optimisation (each from the last's estimate)");
+  v.Field("robust", robust, "", "optimise with DCS on the cross-pass edges");
+  v.Group("matcher", matcher, "cross-pass scan matcher (slam/scan_matcher.h)");
+  v.Group("optimizer", optimizer, "pose graph optimiser (slam/pose_graph_optimizer.h)");
+  v.Group("robust_params", robust_params, "robust optimiser (slam/robust_optimizer.h)");
+}
+
+}  // namespace adit::slam
