@@ -407,11 +407,12 @@ void RefineRun(const LoadedLog& log, int laser_id, const slam::ScanRefinementPar
   if (!quiet) {
     std::fprintf(stderr,
                  "adit map: scan refinement: %lld key scans, %lld pairs matched, %lld edges (%lld kept), rejected "
-                 "%lld match / %lld inliers / %lld correction, mean change %.4f m %.4f rad, %s, %.2f s\n",
+                 "%lld match / %lld inliers / %lld correction, mean change %.4f m %.4f rad, LM %lld its %lld reweightings, %s, %.2f s\n",
                  static_cast<long long>(st.key_scans), static_cast<long long>(st.candidates),
                  static_cast<long long>(st.cross_edges), static_cast<long long>(st.cross_accepted),
                  static_cast<long long>(st.rejected_match), static_cast<long long>(st.rejected_inliers),
                  static_cast<long long>(st.rejected_correction), st.mean_correction_m, st.mean_correction_rad,
+                 static_cast<long long>(st.optimizer_iterations), static_cast<long long>(st.reweightings),
                  st.applied ? "applied" : (st.failure.empty() ? "not applied" : st.failure.c_str()), SecondsSince(start));
   }
   const std::string object = JsonLine()

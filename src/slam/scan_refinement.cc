@@ -42,7 +42,7 @@ struct CrossStats {
 template <class Prepare>
 void AddCrossEdges(const std::vector<Pose2>& pose, const std::vector<double>& path_m, const ScanRefinementParams& params,
                    Prepare& prepare, const std::vector<PointCloud2>& clouds, const std::vector<ScanLines>& lines,
-                   PoseGraph* graph, CrossStats* cs, std::vector<CrossEdgeRecord>* records) {
+                   std::int64_t base, PoseGraph* graph, CrossStats* cs, std::vector<CrossEdgeRecord>* records) {
   const std::size_t n = pose.size();
   // Key scans binned in cells of the pair distance (an ordered map: deterministic).
   const double cell_m = params.pair_distance_m_max;
@@ -104,7 +104,7 @@ void AddCrossEdges(const std::vector<Pose2>& pose, const std::vector<double>& pa
       }
       Matrix3 information = params.information_scale * match.information;
       information = 0.5 * (information + information.transpose()).eval();
-      graph->edges.push_back({static_cast<std::int64_t>(j), static_cast<std::int64_t>(i), ToGraph(match.T_ref_scan), information});
+      graph->edges.push_back({base + static_cast<std::int64_t>(j), base + static_cast<std::int64_t>(i), ToGraph(match.T_ref_scan), information});
       records->push_back({0, 0, std::hypot(correction.x_m, correction.y_m), std::abs(correction.yaw_rad),
                           match.inlier_fraction, match.degenerate});
       records->back().from_us = static_cast<TimeUs>(j);  // key indices; stamps filled by the caller
@@ -128,6 +128,8 @@ ScanRefinementParams::ScanRefinementParams() {
   // true cross-pass corrections too: they are several sigma of the chain at the input
   // estimate. phi = 10 gave Intel 0.0329 m (as plain LM), phi = 1 0.0394 m (session 11).
   robust_params.phi = 10.0;
+  // Each reweighting is an LM run; 3 gave Intel 0.0326 m against 0.0329 m at 10.
+  robust_params.reweightings_max = 3;
 }
 
 bool ScanRefinementParams::IsValid(std::string* why) const {
@@ -149,6 +151,7 @@ bool ScanRefinementParams::IsValid(std::string* why) const {
   if (!(inlier_fraction_min >= 0.0 && inlier_fraction_min <= 1.0)) return fail("scan_refinement.inlier_fraction_min must be in [0, 1]");
   if (!(correction_m_max > 0.0) || !(correction_rad_max > 0.0)) return fail("scan_refinement correction bounds must be > 0");
   if (!(information_scale > 0.0)) return fail("scan_refinement.information_scale must be > 0");
+  if (!(prior_sigma_m >= 0.0) || !(prior_sigma_rad > 0.0)) return fail("scan_refinement prior sigmas must be >= 0 (rad: > 0)");
   if (!matcher.IsValid(why)) return false;
   if (!optimizer.IsValid(why)) return false;
   return robust_params.IsValid(why);
@@ -185,14 +188,26 @@ ScanRefinementResult RefineScans(const std::vector<StampedPose>& trajectory, con
     if (k > 0) path_m[k] = path_m[k - 1] + std::hypot(pose[k].x_m - pose[k - 1].x_m, pose[k].y_m - pose[k - 1].y_m);
   }
 
+  // With priors, vertex 0 is the world origin (held fixed) and key scan k is vertex k + 1.
+  const bool priors = params.prior_sigma_m > 0.0;
+  const std::int64_t base = priors ? 1 : 0;
   PoseGraph graph;
-  graph.vertices.resize(n);
-  for (std::size_t k = 0; k < n; ++k) graph.vertices[k] = {static_cast<std::int64_t>(k), ToGraph(pose[k])};
+  graph.vertices.resize(n + static_cast<std::size_t>(base));
+  for (std::size_t v = 0; v < graph.vertices.size(); ++v) graph.vertices[v].id = static_cast<std::int64_t>(v);
   // Step 2.
   for (std::size_t k = 0; k + 1 < n; ++k) {
     const Pose2 step = Between(pose[k], pose[k + 1]);
-    graph.edges.push_back({static_cast<std::int64_t>(k), static_cast<std::int64_t>(k + 1), ToGraph(step),
+    graph.edges.push_back({base + static_cast<std::int64_t>(k), base + static_cast<std::int64_t>(k + 1), ToGraph(step),
                            SequentialInformation(step, params)});
+  }
+  // Step 2b: each key scan's input pose as a weak prior (an edge from the origin), so the
+  // global shape the local-map graph's loops and odometry edges gave is kept where no
+  // cross-pass edge says otherwise.
+  if (priors) {
+    Matrix3 information = Matrix3::Zero();
+    information(0, 0) = information(1, 1) = 1.0 / (params.prior_sigma_m * params.prior_sigma_m);
+    information(2, 2) = 1.0 / (params.prior_sigma_rad * params.prior_sigma_rad);
+    for (std::size_t k = 0; k < n; ++k) graph.edges.push_back({0, base + static_cast<std::int64_t>(k), ToGraph(pose[k]), information});
   }
   st.sequential_edges = static_cast<std::int64_t>(n - 1);
 
@@ -213,10 +228,10 @@ ScanRefinementResult RefineScans(const std::vector<StampedPose>& trajectory, con
   bool any = false;
   for (std::int64_t round = 0; round < params.rounds; ++round) {
     graph.edges.resize(sequential_count);
-    for (std::size_t k = 0; k < n; ++k) graph.vertices[k].T_world_vertex = ToGraph(current[k]);
+    for (std::size_t k = 0; k < n; ++k) graph.vertices[static_cast<std::size_t>(base) + k].T_world_vertex = ToGraph(current[k]);
     CrossStats cs;
     result.cross_edges.clear();
-    AddCrossEdges(current, path_m, params, prepare, clouds, lines, &graph, &cs, &result.cross_edges);
+    AddCrossEdges(current, path_m, params, prepare, clouds, lines, base, &graph, &cs, &result.cross_edges);
     for (CrossEdgeRecord& r : result.cross_edges) {
       r.from_us = trajectory[key[static_cast<std::size_t>(r.from_us)]].time_us;
       r.to_us = trajectory[key[static_cast<std::size_t>(r.to_us)]].time_us;
@@ -235,7 +250,10 @@ ScanRefinementResult RefineScans(const std::vector<StampedPose>& trajectory, con
         st.failure = robust.error().message;
         break;
       }
-      st.cross_accepted = robust.value().loops_accepted;
+      st.cross_accepted = 0;
+      for (std::size_t e = sequential_count; e < graph.edges.size(); ++e) st.cross_accepted += robust.value().loop_accepted[e] ? 1 : 0;
+      st.optimizer_iterations += robust.value().optimized.iterations;  // the last LM run's
+      st.reweightings += robust.value().reweightings;
       st.chi2_initial = robust.value().optimized.chi2_initial;
       st.chi2_final = robust.value().optimized.chi2_final;
       optimized = std::move(robust.value().optimized.graph);
@@ -246,12 +264,13 @@ ScanRefinementResult RefineScans(const std::vector<StampedPose>& trajectory, con
         break;
       }
       st.cross_accepted = st.cross_edges;
+      st.optimizer_iterations += plain.value().iterations;
       st.chi2_initial = plain.value().chi2_initial;
       st.chi2_final = plain.value().chi2_final;
       optimized = std::move(plain.value().graph);
     }
     for (std::size_t k = 0; k < n; ++k) {
-      current[k] = FromGraph(optimized.vertices[k].T_world_vertex);
+      current[k] = FromGraph(optimized.vertices[static_cast<std::size_t>(base) + k].T_world_vertex);
       current[k].yaw_rad = WrapAngle(current[k].yaw_rad);
     }
     any = true;

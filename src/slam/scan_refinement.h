@@ -15,6 +15,11 @@
 //      moved key_distance_m or turned key_yaw_rad from the last key scan), at their poses.
 //   2. Sequential edges between consecutive key scans: the current estimate's relative pose,
 //      with a sigma model growing with the step (constant + per metre + per radian).
+//      2b. Each key scan's input pose as a weak prior (an edge from an extra fixed vertex at
+//      the world origin): the local-map graph's loop closures and odometry edges shaped the
+//      input globally, and where no cross-pass edge says otherwise that shape is kept
+//      (without, bruceton's ATE went 0.344 -> 0.424 m: the loose chain bends far from the
+//      edges).
 //   3. Cross-pass edges: every match_every-th key scan i is matched against key scans j < i
 //      of earlier passes (path length between them >= pass_path_m_min) within
 //      pair_distance_m_max and pair_yaw_rad_max: the reference is j's stack j-n..j+n placed
@@ -24,8 +29,9 @@
 //      its information is the matcher's (degenerate directions stay weak) times
 //      information_scale. At most edges_per_scan_max edges per scan, to distinct passes
 //      (candidates of one pass: within pass_path_m_min of path from an already linked one).
-//   4. Optimise with slam/robust_optimizer.h (DCS on the cross-pass edges; the sequential
-//      edges are its odometry edges, |to - from| == 1), key scan 0 held fixed.
+//   4. Optimise with slam/robust_optimizer.h (DCS on the cross-pass edges and the priors; the
+//      sequential edges are its odometry edges, |to - from| == 1), the origin (or, without
+//      priors, key scan 0) held fixed. `rounds` > 1 repeats 3-4 from the refined estimate.
 //   5. Every scan's output pose: its nearest preceding key scan's refined pose times its
 //      original offset from that key scan.
 // No cross-pass edge accepted (or no key scans, or a failed optimisation): the output is the
@@ -54,6 +60,11 @@ struct ScanRefinementParams {
   double sequential_sigma_rad = 0.0005;
   double sequential_sigma_rad_per_m = 0.005;
   double sequential_sigma_rad_per_rad = 0.01;
+  // Step 2b: every key scan's input pose as a prior of these sigmas (0 m: none).
+  // 0.3 m / 0.03 rad: bruceton's ATE stays 0.344 m (0.424 m without priors), Intel's
+  // relations as without (0.1 m / 0.01 rad holds the between-pass corrections back: 0.0340 m).
+  double prior_sigma_m = 0.3;
+  double prior_sigma_rad = 0.03;
   std::int64_t match_every = 2;           // step 3: every k-th key scan is matched
   double pass_path_m_min = 10.0;          // path length that makes another pass
   double pair_distance_m_max = 2.0;       // candidate pair: this close...
@@ -92,6 +103,8 @@ struct ScanRefinementStats {
   std::int64_t rejected_match = 0;       // failed or not converged
   std::int64_t rejected_inliers = 0;
   std::int64_t rejected_correction = 0;
+  std::int64_t optimizer_iterations = 0;  // LM solves of the last LM run of each round
+  std::int64_t reweightings = 0;          // DCS reweightings, all rounds
   double chi2_initial = 0.0;
   double chi2_final = 0.0;
   double mean_correction_m = 0.0;        // mean key-scan translation change
@@ -132,6 +145,8 @@ void ScanRefinementParams::VisitFields(V& v) {
   v.Field("sequential_sigma_rad", sequential_sigma_rad, "rad", "sequential edge yaw sigma, constant part");
   v.Field("sequential_sigma_rad_per_m", sequential_sigma_rad_per_m, "rad/m", "sequential edge yaw sigma per metre");
   v.Field("sequential_sigma_rad_per_rad", sequential_sigma_rad_per_rad, "rad/rad", "sequential edge yaw sigma per radian");
+  v.Field("prior_sigma_m", prior_sigma_m, "m", "sigma of each key scan's prior on its input pose; 0 = no priors");
+  v.Field("prior_sigma_rad", prior_sigma_rad, "rad", "yaw sigma of each key scan's prior on its input pose");
   v.Field("match_every", match_every, "", "every k-th key scan is matched across passes");
   v.Field("pass_path_m_min", pass_path_m_min, "m", "path length between two scans of different passes");
   v.Field("pair_distance_m_max", pair_distance_m_max, "m", "farthest cross-pass candidate");
