@@ -1,11 +1,16 @@
-// `adit map LOG --out DIR [--no-odometry] [--odometry-only] [--no-loop-closure] [--params FILE]`: offline 2-D
-// SLAM (slam/slam2d.h) over a frame log, a ROS 1 bag (.bag) or a CARMEN log. Writes
+// `adit map LOG --out DIR [--no-odometry] [--odometry-only] [--no-loop-closure] [--params FILE]
+//  [--refine-scans] [--refine-param NAME=VALUE]...`: offline 2-D SLAM (slam/slam2d.h) over a frame log,
+// a ROS 1 bag (.bag) or a CARMEN log; with --refine-scans, Slam2d's trajectory is then refined by a
+// scan-level pose graph (slam/scan_refinement.h), and the trajectory, grid and 3-D products use the
+// refined poses (graph.g2o stays the local-map graph). Writes
 //   DIR/trajectory.tum   one pose per scan at the scan's own stamp (TUM, for evo and
 //                        `adit eval relations`)
 //   DIR/graph.g2o        the optimised graph of local maps
 //   DIR/map.pgm, map.yaml, map.png   the occupancy grid (ROS map_server form) and a picture
 //   DIR/summary.json     counts (scans, fallbacks, local maps, loop closures)
 //   DIR/loop_closures.jsonl  every loop-closure candidate matched: accepted, or why not
+//   DIR/scan_edges.jsonl     --refine-scans: every cross-pass edge (scan stamps, correction, inliers);
+//                            summary.json "scan_refinement" has its counts
 // and, when the log has upward, vertical or tilt lasers (mapping/volumetric_map.h):
 //   DIR/cloud.ply, mesh.ply   the 3-D point cloud and the cross-section mesh (PLY)
 //   DIR/sections.csv          a cross-section profile every 5 m (width, height, area)
@@ -450,6 +455,14 @@ int RunMap(const MapArgs& args) {
   // Params first: a bad file fails before the (long) log load and before DIR is made.
   Outcome<CoreParams> core_params = LoadCoreParams(args.params_path);
   if (!core_params.ok()) return Fail(core_params.error().message, 1);
+  // So is a bad --refine-param.
+  const bool refine_scans = args.refine_scans || !args.refine_params.empty();
+  slam::ScanRefinementParams refine;
+  ParamGroup refine_tree = DescribeParams(refine, "scan_refinement");
+  for (const std::string& a : args.refine_params) {
+    if (Status s = SetParam(&refine_tree, a)) return Fail(s->message, 1);
+  }
+  if (std::string why; !refine.IsValid(&why)) return Fail(why, 1);
   Outcome<LoadedLog> log = LoadLog(args.log);
   if (!log.ok()) return Fail(log.error().message, 1);
   const int laser_id = FirstSensor(log.value().sensors, SensorKind::kLaserHorizontal);
@@ -471,16 +484,7 @@ int RunMap(const MapArgs& args) {
     params.use_odometry = params.use_odometry && !args.no_odometry && odom_id >= 0;
     params.loop_closure.enabled = params.loop_closure.enabled && !args.no_loop_closure;
     run = RunSlam(log.value(), laser_id, odom_id, params, args.quiet);
-    if (args.refine_scans || !args.refine_params.empty()) {
-      slam::ScanRefinementParams refine;
-      ParamGroup tree = DescribeParams(refine, "scan_refinement");
-      for (const std::string& a : args.refine_params) {
-        if (Status s = SetParam(&tree, a)) return Fail(s->message, 1);
-      }
-      std::string why;
-      if (!refine.IsValid(&why)) return Fail(why, 1);
-      RefineRun(log.value(), laser_id, refine, args.quiet, &run);
-    }
+    if (refine_scans) RefineRun(log.value(), laser_id, refine, args.quiet, &run);
   }
   const double slam_s = SecondsSince(slam_start);
 #ifdef ADIT_HAVE_MAPPING
@@ -500,7 +504,7 @@ int RunMap(const MapArgs& args) {
   }
   if (Status s = WriteFileAtomic(args.out_dir + "/summary.json", run.summary)) return Fail(s->message, 2);
   if (Status s = WriteFileAtomic(args.out_dir + "/loop_closures.jsonl", run.loop_closures)) return Fail(s->message, 2);
-  if (args.refine_scans || !args.refine_params.empty()) {
+  if (refine_scans && !args.odometry_only) {
     if (Status s = WriteFileAtomic(args.out_dir + "/scan_edges.jsonl", run.refinement_edges)) return Fail(s->message, 2);
   }
   const Clock::time_point grid_start = Clock::now();

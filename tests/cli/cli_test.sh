@@ -78,5 +78,17 @@ contains "map names the params file, line and key" "$work/out" "bad.yaml:2: unkn
 [ ! -e "$work/map_bad" ] && echo "ok   map with bad params creates no output folder" ||
   { echo "FAIL map with bad params created its output folder"; failures=$((failures + 1)); }
 
+# --refine-scans: the scan-level refinement after SLAM; one pose per scan as before. A bad
+# --refine-param fails before the log is read and makes no output folder.
+"$adit" map "$root/fixtures/logs/intel-first60s.bag" --out "$work/map_refined" --no-grid --quiet --refine-scans > "$work/out" 2>&1
+expect "map --refine-scans" 0 $?
+expect "map --refine-scans writes one TUM pose per scan" "$scans" "$(wc -l < "$work/map_refined/trajectory.tum")"
+contains "map --refine-scans reports its counts" "$work/map_refined/summary.json" '"scan_refinement":{"key_scans":'
+"$adit" map "$root/fixtures/logs/intel-first60s.bag" --out "$work/map_badref" --refine-param match_evry=3 > "$work/out" 2>&1
+expect "map with a bad --refine-param" 1 $?
+contains "map names the bad --refine-param" "$work/out" "--refine-param match_evry=3: no parameter match_evry"
+[ ! -e "$work/map_badref" ] && echo "ok   map with a bad --refine-param creates no output folder" ||
+  { echo "FAIL map with a bad --refine-param created its output folder"; failures=$((failures + 1)); }
+
 if [ "$failures" -gt 0 ]; then echo "cli: $failures failures"; exit 1; fi
 echo "cli: all checks pass"
