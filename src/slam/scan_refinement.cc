@@ -50,7 +50,7 @@ void AddCrossEdges(const std::vector<Pose2>& pose, const std::vector<double>& pa
   for (std::size_t k = 0; k < n; ++k) cells[CellOf(pose[k], cell_m)].push_back(k);
   const double pass_gap = params.pass_path_m_min;
   for (std::size_t i = 0; i < n; i += static_cast<std::size_t>(params.match_every)) {
-    // Candidates j < i of earlier passes, nearest first.
+    // Candidates j < i of earlier passes, best first (distance plus weighted heading difference).
     std::vector<std::pair<double, std::size_t>> candidates;
     const Cell c = CellOf(pose[i], cell_m);
     for (std::int64_t dx = -1; dx <= 1; ++dx) {
@@ -61,8 +61,9 @@ void AddCrossEdges(const std::vector<Pose2>& pose, const std::vector<double>& pa
           if (j >= i || path_m[i] - path_m[j] < pass_gap) continue;
           const double d = std::hypot(pose[i].x_m - pose[j].x_m, pose[i].y_m - pose[j].y_m);
           if (d > params.pair_distance_m_max) continue;
-          if (std::abs(WrapAngle(pose[i].yaw_rad - pose[j].yaw_rad)) > params.pair_yaw_rad_max) continue;
-          candidates.push_back({d, j});
+          const double dyaw = std::abs(WrapAngle(pose[i].yaw_rad - pose[j].yaw_rad));
+          if (dyaw > params.pair_yaw_rad_max) continue;
+          candidates.push_back({d + params.pair_yaw_weight_m_per_rad * dyaw, j});
         }
       }
     }
@@ -145,7 +146,7 @@ bool ScanRefinementParams::IsValid(std::string* why) const {
   if (match_every < 1) return fail("scan_refinement.match_every must be >= 1");
   if (rounds < 1 || rounds > 10) return fail("scan_refinement.rounds must be in 1..10");
   if (!(pass_path_m_min > 0.0)) return fail("scan_refinement.pass_path_m_min must be > 0");
-  if (!(pair_distance_m_max > 0.0) || !(pair_yaw_rad_max >= 0.0)) return fail("scan_refinement pair bounds must be > 0");
+  if (!(pair_distance_m_max > 0.0) || !(pair_yaw_rad_max >= 0.0) || !(pair_yaw_weight_m_per_rad >= 0.0)) return fail("scan_refinement pair bounds must be > 0");
   if (reference_neighbors < 0 || reference_neighbors > 20) return fail("scan_refinement.reference_neighbors must be in 0..20");
   if (edges_per_scan_max < 1 || candidates_per_scan_max < 1) return fail("scan_refinement edge bounds must be >= 1");
   if (!(inlier_fraction_min >= 0.0 && inlier_fraction_min <= 1.0)) return fail("scan_refinement.inlier_fraction_min must be in [0, 1]");

@@ -22,7 +22,8 @@
 //      edges).
 //   3. Cross-pass edges: every match_every-th key scan i is matched against key scans j < i
 //      of earlier passes (path length between them >= pass_path_m_min) within
-//      pair_distance_m_max and pair_yaw_rad_max: the reference is j's stack j-n..j+n placed
+//      pair_distance_m_max and pair_yaw_rad_max, ranked by distance plus
+//      pair_yaw_weight_m_per_rad times the heading difference: the reference is j's stack j-n..j+n placed
 //      with the current estimate, the guess the current relative pose, ICP without a
 //      correlative search. Accepted when converged, the inlier fraction is at least
 //      inlier_fraction_min and the correction at most correction_m_max / correction_rad_max;
@@ -65,14 +66,19 @@ struct ScanRefinementParams {
   // relations as without (0.1 m / 0.01 rad holds the between-pass corrections back: 0.0340 m).
   double prior_sigma_m = 0.3;
   double prior_sigma_rad = 0.03;
-  std::int64_t match_every = 2;           // step 3: every k-th key scan is matched
+  // Step 3: every k-th key scan is matched. 3 with the wide heading gate below (Intel 0.0315 m,
+  // ~3,300 matches) against 2 (0.0307 m, ~5,000 matches: Intel's CPU bound of 13.5 s).
+  std::int64_t match_every = 3;
   double pass_path_m_min = 10.0;          // path length that makes another pass
   double pair_distance_m_max = 2.0;       // candidate pair: this close...
-  double pair_yaw_rad_max = 1.2;          // ...and this aligned (69 deg)
+  // ...at any heading difference: Intel's worst relations are between scans 70 deg apart;
+  // 1.2 rad: 0.0326 m, pi with the ranking below and 0.55 inliers: 0.0307 m (every 2nd scan).
+  double pair_yaw_rad_max = 3.15;
+  double pair_yaw_weight_m_per_rad = 1.0; // candidates ranked by distance + this x heading difference
   std::int64_t reference_neighbors = 2;   // j-n..j+n in the reference stack
   std::int64_t edges_per_scan_max = 2;    // cross-pass edges per matched scan
   std::int64_t candidates_per_scan_max = 4;  // matches tried per scan at most
-  double inlier_fraction_min = 0.7;
+  double inlier_fraction_min = 0.55;     // a crossing at a large heading difference overlaps less
   double correction_m_max = 0.2;          // the estimate is already good to ~5 cm
   double correction_rad_max = 0.05;
   double information_scale = 1.0;         // multiple of the matcher's information
@@ -151,6 +157,7 @@ void ScanRefinementParams::VisitFields(V& v) {
   v.Field("pass_path_m_min", pass_path_m_min, "m", "path length between two scans of different passes");
   v.Field("pair_distance_m_max", pair_distance_m_max, "m", "farthest cross-pass candidate");
   v.Field("pair_yaw_rad_max", pair_yaw_rad_max, "rad", "largest heading difference of a candidate");
+  v.Field("pair_yaw_weight_m_per_rad", pair_yaw_weight_m_per_rad, "m/rad", "rank of a candidate: distance plus this times the heading difference");
   v.Field("reference_neighbors", reference_neighbors, "", "key scans either side of j in the reference stack");
   v.Field("edges_per_scan_max", edges_per_scan_max, "", "cross-pass edges per matched scan at most");
   v.Field("candidates_per_scan_max", candidates_per_scan_max, "", "cross-pass matches tried per scan at most");
