@@ -127,7 +127,8 @@ ScanRefinementParams::ScanRefinementParams() {
   robust_params.information_scale_max = 1.0;
   // DCS's phi = 1 (its paper's choice for loop closures between places) down-weights the
   // true cross-pass corrections too: they are several sigma of the chain at the input
-  // estimate. phi = 10 gave Intel 0.0329 m (as plain LM), phi = 1 0.0394 m (session 11).
+  // estimate. phi = 10 gave Intel 0.0329 m, as plain LM; phi = 1, in an earlier
+  // configuration, 0.0394 m against plain LM's 0.0373 m (docs/notes-slam-accuracy.md, session 11).
   robust_params.phi = 10.0;
   // Each reweighting is an LM run; 3 gave Intel 0.0326 m against 0.0329 m at 10.
   robust_params.reweightings_max = 3;
