@@ -7,7 +7,7 @@
 //                        `adit eval relations`)
 //   DIR/graph.g2o        the optimised graph of local maps
 //   DIR/map.pgm, map.yaml, map.png   the occupancy grid (ROS map_server form) and a picture
-//   DIR/summary.json     counts (scans, fallbacks, local maps, loop closures)
+//   DIR/summary.json     counts (scans, fallbacks, relocalizations, local maps, loop closures)
 //   DIR/loop_closures.jsonl  every loop-closure candidate matched: accepted, or why not
 //   DIR/scan_edges.jsonl     --refine-scans: every cross-pass edge (scan stamps, correction, inliers);
 //                            summary.json "scan_refinement" has its counts
@@ -188,6 +188,8 @@ MapRun RunSlam(const LoadedLog& log, int laser_id, int odom_id, const slam::Slam
                     .Int("matched", st.matched)
                     .Int("fallbacks", st.fallbacks)
                     .Int("degenerate", st.degenerate)
+                    .Int("relocalizations", st.relocalizations)  // laser only: wide re-searches ...
+                    .Int("relocalized", st.relocalized)          // ... and those that matched
                     .Int("local_maps", st.local_maps)
                     .Int("loop_candidates", st.loop_candidates)
                     .Int("loop_closures", st.loop_closures)
