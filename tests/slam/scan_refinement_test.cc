@@ -24,23 +24,8 @@ namespace {
 
 using adit::testing::AddBox;
 using adit::testing::CastScan;
+using adit::testing::RingWorld;
 using adit::testing::World;
-
-World RingWorld() {
-  World world;
-  AddBox(-10.5, -7.0, 10.5, 8.0, &world);  // outer wall
-  AddBox(-6.5, -3.0, 6.5, 4.0, &world);    // the block the corridor runs around
-  AddBox(-4.0, -7.0, -3.4, -6.4, &world);
-  AddBox(1.0, -3.6, 1.8, -3.0, &world);
-  AddBox(4.5, -7.0, 5.5, -6.5, &world);
-  AddBox(10.0, -1.0, 10.5, 0.5, &world);
-  AddBox(6.5, 2.0, 7.2, 2.4, &world);
-  AddBox(2.0, 7.3, 3.5, 8.0, &world);
-  AddBox(-3.0, 4.0, -2.5, 4.9, &world);
-  AddBox(-10.5, 1.0, -9.6, 1.6, &world);
-  AddBox(-7.2, -2.0, -6.5, -1.0, &world);
-  return world;
-}
 
 // `laps` times around the ring in 0.1 m steps (straights and 1 m radius turns).
 std::vector<Pose2> RingPath(int laps) {

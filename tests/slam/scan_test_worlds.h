@@ -50,6 +50,24 @@ inline World StraightCorridor() {
 }
 
 // Distance along the ray from `origin` in direction (dx, dy) to the first wall, or infinity.
+// A ring corridor around a block, 21 x 15 m, with pillars at irregular places so that one
+// stretch of corridor is not like another (slam2d_test, scan_refinement_test).
+inline World RingWorld() {
+  World world;
+  AddBox(-10.5, -7.0, 10.5, 8.0, &world);  // outer wall
+  AddBox(-6.5, -3.0, 6.5, 4.0, &world);    // the block the corridor runs around
+  AddBox(-4.0, -7.0, -3.4, -6.4, &world);
+  AddBox(1.0, -3.6, 1.8, -3.0, &world);
+  AddBox(4.5, -7.0, 5.5, -6.5, &world);
+  AddBox(10.0, -1.0, 10.5, 0.5, &world);
+  AddBox(6.5, 2.0, 7.2, 2.4, &world);
+  AddBox(2.0, 7.3, 3.5, 8.0, &world);
+  AddBox(-3.0, 4.0, -2.5, 4.9, &world);
+  AddBox(-10.5, 1.0, -9.6, 1.6, &world);
+  AddBox(-7.2, -2.0, -6.5, -1.0, &world);
+  return world;
+}
+
 inline double CastRay(const World& world, Point2 origin, double dx, double dy) {
   double best = std::numeric_limits<double>::infinity();
   for (const Segment& s : world) {
