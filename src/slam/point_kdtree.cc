@@ -42,54 +42,60 @@ struct PointKdTree::Best {
   }
 };
 
-PointKdTree::PointKdTree(const std::vector<Eigen::Vector2d>& points_m)
-    : points_m_(points_m), ids_(points_m.size()), axis_(points_m.size(), 0) {
-  std::iota(ids_.begin(), ids_.end(), 0);
-  Build(0, static_cast<int>(points_m_.size()));
-  slot_.resize(ids_.size());
-  for (std::size_t i = 0; i < ids_.size(); ++i) slot_[ids_[i]] = static_cast<int>(i);
+namespace {
+
+// (p - q).squaredNorm() of Eigen, written out: the same two differences, squares and sum.
+inline double Distance2(const double* p_m, const Eigen::Vector2d& q_m) {
+  const double dx = p_m[0] - q_m.x();
+  const double dy = p_m[1] - q_m.y();
+  return dx * dx + dy * dy;
+}
+
+}  // namespace
+
+PointKdTree::PointKdTree(const std::vector<Eigen::Vector2d>& points_m) : nodes_(points_m.size()) {
+  for (std::size_t i = 0; i < points_m.size(); ++i) {
+    nodes_[i] = Node{{points_m[i].x(), points_m[i].y()}, static_cast<int>(i), 0};
+  }
+  Build(0, static_cast<int>(nodes_.size()));
+  slot_.resize(nodes_.size());
+  for (std::size_t i = 0; i < nodes_.size(); ++i) slot_[nodes_[i].id] = static_cast<int>(i);
 }
 
 void PointKdTree::Build(int lo, int hi) {  // step 1
   if (hi - lo <= kLeafSize) return;
-  Eigen::Vector2d min_m = points_m_[lo];
-  Eigen::Vector2d max_m = points_m_[lo];
+  double min_x = nodes_[lo].xy_m[0], min_y = nodes_[lo].xy_m[1];
+  double max_x = min_x, max_y = min_y;
   for (int i = lo + 1; i < hi; ++i) {
-    min_m = min_m.cwiseMin(points_m_[i]);
-    max_m = max_m.cwiseMax(points_m_[i]);
+    min_x = std::min(min_x, nodes_[i].xy_m[0]);
+    min_y = std::min(min_y, nodes_[i].xy_m[1]);
+    max_x = std::max(max_x, nodes_[i].xy_m[0]);
+    max_y = std::max(max_y, nodes_[i].xy_m[1]);
   }
-  const int axis = (max_m.x() - min_m.x() >= max_m.y() - min_m.y()) ? 0 : 1;
-  // Sort an index permutation, then apply it to points and ids together.
-  std::vector<int> order(hi - lo);
-  std::iota(order.begin(), order.end(), lo);
+  const int axis = (max_x - min_x >= max_y - min_y) ? 0 : 1;
   const int mid = lo + (hi - lo) / 2;
-  std::nth_element(order.begin(), order.begin() + (mid - lo), order.end(), [&](int a, int b) {
-    const double ca = points_m_[a][axis];
-    const double cb = points_m_[b][axis];
-    return ca < cb || (ca == cb && ids_[a] < ids_[b]);
-  });
-  std::vector<Eigen::Vector2d> points_m(hi - lo);
-  std::vector<int> ids(hi - lo);
-  for (int i = 0; i < hi - lo; ++i) {
-    points_m[i] = points_m_[order[i]];
-    ids[i] = ids_[order[i]];
-  }
-  std::copy(points_m.begin(), points_m.end(), points_m_.begin() + lo);
-  std::copy(ids.begin(), ids.end(), ids_.begin() + lo);
-  axis_[mid] = static_cast<unsigned char>(axis);
+  // The comparator is a total order, so the median and the sides are the same whatever
+  // nth_element does: the nodes are partitioned in place.
+  std::nth_element(nodes_.begin() + lo, nodes_.begin() + mid, nodes_.begin() + hi,
+                   [axis](const Node& a, const Node& b) {
+                     const double ca = a.xy_m[axis];
+                     const double cb = b.xy_m[axis];
+                     return ca < cb || (ca == cb && a.id < b.id);
+                   });
+  nodes_[mid].axis = axis;
   Build(lo, mid);
   Build(mid + 1, hi);
 }
 
 void PointKdTree::Search(int lo, int hi, const Eigen::Vector2d& query_m, Best* best) const {
   if (hi - lo <= kLeafSize) {
-    for (int i = lo; i < hi; ++i) best->Offer(ids_[i], (points_m_[i] - query_m).squaredNorm());
+    for (int i = lo; i < hi; ++i) best->Offer(nodes_[i].id, Distance2(nodes_[i].xy_m, query_m));
     return;
   }
   const int mid = lo + (hi - lo) / 2;  // step 2
-  const int axis = axis_[mid];
-  best->Offer(ids_[mid], (points_m_[mid] - query_m).squaredNorm());
-  const double diff_m = query_m[axis] - points_m_[mid][axis];
+  const Node& node = nodes_[mid];
+  best->Offer(node.id, Distance2(node.xy_m, query_m));
+  const double diff_m = query_m[node.axis] - node.xy_m[node.axis];
   if (diff_m < 0.0) {
     Search(lo, mid, query_m, best);
     if (diff_m * diff_m <= best->bound2_m2) Search(mid + 1, hi, query_m, best);
@@ -119,13 +125,13 @@ void PointKdTree::SearchNearest(int lo, int hi, const Eigen::Vector2d& query_m, 
   // order (distance, index) within the bound either way.
   for (;;) {
     if (hi - lo <= kLeafSize) {
-      for (int i = lo; i < hi; ++i) OfferNearest(ids_[i], (points_m_[i] - query_m).squaredNorm(), best);
+      for (int i = lo; i < hi; ++i) OfferNearest(nodes_[i].id, Distance2(nodes_[i].xy_m, query_m), best);
       return;
     }
     const int mid = lo + (hi - lo) / 2;
-    const int axis = axis_[mid];
-    OfferNearest(ids_[mid], (points_m_[mid] - query_m).squaredNorm(), best);
-    const double diff_m = query_m[axis] - points_m_[mid][axis];
+    const Node& node = nodes_[mid];
+    OfferNearest(node.id, Distance2(node.xy_m, query_m), best);
+    const double diff_m = query_m[node.axis] - node.xy_m[node.axis];
     if (diff_m < 0.0) {
       SearchNearest(lo, mid, query_m, best);
       lo = mid + 1;
@@ -144,9 +150,9 @@ PointNeighbor PointKdTree::Nearest(const Eigen::Vector2d& query_m, double distan
 PointNeighbor PointKdTree::Nearest(const Eigen::Vector2d& query_m, double distance2_m2_max, int hint_index) const {
   PointNeighbor best{kNoIndex, distance2_m2_max};
   if (hint_index >= 0 && hint_index < static_cast<int>(slot_.size())) {
-    OfferNearest(hint_index, (points_m_[slot_[hint_index]] - query_m).squaredNorm(), &best);
+    OfferNearest(hint_index, Distance2(nodes_[slot_[hint_index]].xy_m, query_m), &best);
   }
-  SearchNearest(0, static_cast<int>(points_m_.size()), query_m, &best);
+  SearchNearest(0, static_cast<int>(nodes_.size()), query_m, &best);
   if (best.index == kNoIndex) return PointNeighbor{};
   return best;
 }
@@ -166,10 +172,10 @@ int PointKdTree::KNearest(const Eigen::Vector2d& query_m, int k, double distance
   for (int h = 0; h < hint_count; ++h) {
     const int index = hints[h];
     if (index >= 0 && index < static_cast<int>(slot_.size())) {
-      best.Offer(index, (points_m_[slot_[index]] - query_m).squaredNorm());
+      best.Offer(index, Distance2(nodes_[slot_[index]].xy_m, query_m));
     }
   }
-  Search(0, static_cast<int>(points_m_.size()), query_m, &best);
+  Search(0, static_cast<int>(nodes_.size()), query_m, &best);
   for (int i = 0; i < best.count; ++i) out[i] = best.items[i];
   if (best.count == 0 && k >= 1) out[0] = PointNeighbor{};
   return best.count;

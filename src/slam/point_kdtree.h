@@ -58,10 +58,16 @@ class PointKdTree {
   // Search for k = 1: no sorted list, the far side of a node as a loop.
   void SearchNearest(int lo, int hi, const Eigen::Vector2d& query_m, PointNeighbor* best) const;
 
-  std::vector<Eigen::Vector2d> points_m_;  // in tree order
-  std::vector<int> ids_;                   // input index of each tree-order point
-  std::vector<unsigned char> axis_;        // split axis of the node whose median is here
-  std::vector<int> slot_;                  // tree-order position of each input index
+  // One tree-order point with what a query reads next to it, packed so that a visit touches
+  // one cache line instead of three arrays.
+  struct Node {
+    double xy_m[2];  // the point
+    int id;          // its input index
+    int axis;        // split axis of the node whose median is here
+  };
+
+  std::vector<Node> nodes_;  // in tree order
+  std::vector<int> slot_;    // tree-order position of each input index
 };
 
 }  // namespace adit
