@@ -88,20 +88,25 @@ void PointKdTree::Build(int lo, int hi) {  // step 1
 }
 
 void PointKdTree::Search(int lo, int hi, const Eigen::Vector2d& query_m, Best* best) const {
-  if (hi - lo <= kLeafSize) {
-    for (int i = lo; i < hi; ++i) best->Offer(nodes_[i].id, Distance2(nodes_[i].xy_m, query_m));
-    return;
-  }
-  const int mid = lo + (hi - lo) / 2;  // step 2
-  const Node& node = nodes_[mid];
-  best->Offer(node.id, Distance2(node.xy_m, query_m));
-  const double diff_m = query_m[node.axis] - node.xy_m[node.axis];
-  if (diff_m < 0.0) {
-    Search(lo, mid, query_m, best);
-    if (diff_m * diff_m <= best->bound2_m2) Search(mid + 1, hi, query_m, best);
-  } else {
-    Search(mid + 1, hi, query_m, best);
-    if (diff_m * diff_m <= best->bound2_m2) Search(lo, mid, query_m, best);
+  // The near side by recursion, the far side as the loop (SearchNearest's form): the same
+  // visits in the same order as the two-call recursion, without the second call.
+  for (;;) {
+    if (hi - lo <= kLeafSize) {
+      for (int i = lo; i < hi; ++i) best->Offer(nodes_[i].id, Distance2(nodes_[i].xy_m, query_m));
+      return;
+    }
+    const int mid = lo + (hi - lo) / 2;  // step 2
+    const Node& node = nodes_[mid];
+    best->Offer(node.id, Distance2(node.xy_m, query_m));
+    const double diff_m = query_m[node.axis] - node.xy_m[node.axis];
+    if (diff_m < 0.0) {
+      Search(lo, mid, query_m, best);
+      lo = mid + 1;
+    } else {
+      Search(mid + 1, hi, query_m, best);
+      hi = mid;
+    }
+    if (diff_m * diff_m > best->bound2_m2) return;
   }
 }
 

@@ -145,9 +145,16 @@ PointNeighbor NearestFromHint(const ReferenceModel& model, const Eigen::Vector2d
 // `nearest` holds each scan point's closest reference point of the previous iteration (-1:
 // none) as the search's hint, and returns this iteration's: the pose moves little between
 // iterations, so the old closest point is usually still the closest or near it.
-NormalSystem BuildSystem(const ReferenceModel& model, const PointCloud2& scan, const Pose2& T,
-                         double gate_m, const ScanMatchParams& params, std::vector<int>* nearest) {
-  NormalSystem system;
+// Written into `*out`, whose `matched` buffer is reused across iterations (no allocation).
+void BuildSystem(const ReferenceModel& model, const PointCloud2& scan, const Pose2& T,
+                 double gate_m, const ScanMatchParams& params, std::vector<int>* nearest, NormalSystem* out) {
+  NormalSystem& system = *out;
+  system.H.setZero();
+  system.g.setZero();
+  system.sum_r2_m2 = 0.0;
+  system.rows = 0;
+  system.matches = 0;
+  system.inliers = 0;
   const double c = std::cos(T.yaw_rad);
   const double s = std::sin(T.yaw_rad);
   const Eigen::Matrix2d R = (Eigen::Matrix2d() << c, -s, s, c).finished();
@@ -183,7 +190,6 @@ NormalSystem BuildSystem(const ReferenceModel& model, const PointCloud2& scan, c
       system.rows += 2;
     }
   }
-  return system;
 }
 
 // Step 5: eigen-analysis of the normal matrix with rotation in metres (x L).
@@ -246,7 +252,14 @@ struct Prior {
 
 NormalSystem WithPrior(const NormalSystem& system, const Pose2& T, const Prior& prior,
                        const ScanMatchParams& params) {
-  NormalSystem combined = system;
+  // All but the per-point `matched` list, which the step does not read: no copy of it.
+  NormalSystem combined;
+  combined.H = system.H;
+  combined.g = system.g;
+  combined.sum_r2_m2 = system.sum_r2_m2;
+  combined.rows = system.rows;
+  combined.matches = system.matches;
+  combined.inliers = system.inliers;
   if (!prior.active) return combined;
   const Pose2 d = Between(prior.guess, T);
   const Eigen::Vector3d d_vec(d.x_m, d.y_m, d.yaw_rad);
@@ -278,7 +291,7 @@ IcpRun RunIcp(const ReferenceModel& model, const PointCloud2& scan, const Pose2&
   }
   for (int it = 0; it < params.iterations_max; ++it) {
     run.iterations = it + 1;
-    run.system = BuildSystem(model, scan, run.T_ref_scan, gate_m, params, &nearest);
+    BuildSystem(model, scan, run.T_ref_scan, gate_m, params, &nearest, &run.system);
     if (run.system.matches < params.points_min) {
       run.failure = "only " + std::to_string(run.system.matches) + " of " +
                     std::to_string(scan.size()) + " scan points have a reference point within " +
@@ -311,8 +324,8 @@ IcpRun RunIcp(const ReferenceModel& model, const PointCloud2& scan, const Pose2&
     const bool gate_near_settled = gate_m_before - next_gate_m < params.dither_step_m;
     dither_run = (gate_near_settled && step_scaled.norm() < params.dither_step_m) ? dither_run + 1 : 0;
     dither_ok = dither_run >= kDitherRuns;
-    matched_2 = std::move(matched_1);
-    matched_1 = run.system.matched;
+    std::swap(matched_2, matched_1);    // matched_2 = the old matched_1, buffers kept
+    matched_1 = run.system.matched;     // into matched_1's capacity
   }
   // Dithering: on a dense reference the closest points wander among neighbours and the
   // pose moves by fractions of a millimetre forever (fr079, 360 beams: 478 scans failed so).
