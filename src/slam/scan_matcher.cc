@@ -28,6 +28,12 @@ struct ScanReferenceModel {
   // (0 for a duplicate): a query closer to the point than half of that has it as its
   // nearest, with no search (triangle inequality; BuildSystem).
   std::vector<double> other2_m2;
+  // Per point (ScanReference of one cloud only; empty otherwise), its normal_neighbors
+  // nearest (stride kMaxK, near_count used) and reach_m: every point not in that list (nor
+  // the point itself) is at least reach_m from it. NearestFromHint's second shortcut.
+  std::vector<int> near_ids;
+  std::vector<unsigned char> near_count;
+  std::vector<double> reach_m;
   // The fields the normals were computed with.
   std::int64_t normal_neighbors = 0;
   double normal_radius_m = 0.0;
@@ -45,7 +51,8 @@ using ReferenceModel = ScanReferenceModel;
 // used is nearer than span_m_min / 2, so a dense scan's normal is not fitted over a few
 // centimetres, where the range noise tilts it.
 Eigen::Vector2d LineNormal(const ReferenceModel& model, int index, const ScanMatchParams& p, double* other2_m2,
-                           double span_m_min = 0.0) {
+                           double span_m_min = 0.0, int* near_ids = nullptr, unsigned char* near_count = nullptr,
+                           double* reach_m = nullptr) {
   PointNeighbor neighbors[PointKdTree::kMaxK];
   const int k_min = static_cast<int>(std::min<std::int64_t>(p.normal_neighbors, PointKdTree::kMaxK));
   const int k = span_m_min > 0.0 ? PointKdTree::kMaxK : k_min;
@@ -56,6 +63,12 @@ Eigen::Vector2d LineNormal(const ReferenceModel& model, int index, const ScanMat
   for (int h = 0; h < hint_count; ++h) hints[h] = first + h;
   int count = model.tree.KNearest(model.cloud.points_m[index], k, p.normal_radius_m * p.normal_radius_m,
                                   hints, hint_count, neighbors);
+  if (near_ids != nullptr) {  // span_m_min == 0: the list is the k nearest by (distance, index)
+    for (int i = 0; i < count; ++i) near_ids[i] = neighbors[i].index;
+    *near_count = static_cast<unsigned char>(count);
+    // Not full: every point within the radius is listed. Full: the rest are no nearer than the last.
+    *reach_m = count < k ? p.normal_radius_m : std::sqrt(neighbors[count - 1].distance2_m2);
+  }
   if (span_m_min > 0.0) {
     const double reach2_m2 = 0.25 * span_m_min * span_m_min;
     int used = std::min(count, k_min);
@@ -103,8 +116,18 @@ void ComputeNormals(const ScanMatchParams& params, ReferenceModel* model, double
   model->normals.resize(model->cloud.points_m.size());
   model->isolated.resize(model->cloud.points_m.size());
   model->other2_m2.resize(model->cloud.points_m.size());
+  const bool lists = span_m_min == 0.0;
+  if (lists) {
+    model->near_ids.resize(model->cloud.points_m.size() * PointKdTree::kMaxK);
+    model->near_count.resize(model->cloud.points_m.size());
+    model->reach_m.resize(model->cloud.points_m.size());
+  }
   for (int i = 0; i < model->cloud.size(); ++i) {
-    const Eigen::Vector2d normal = LineNormal(*model, i, params, &model->other2_m2[i], span_m_min);
+    const Eigen::Vector2d normal =
+        lists ? LineNormal(*model, i, params, &model->other2_m2[i], span_m_min,
+                           &model->near_ids[static_cast<std::size_t>(i) * PointKdTree::kMaxK], &model->near_count[i],
+                           &model->reach_m[i])
+              : LineNormal(*model, i, params, &model->other2_m2[i], span_m_min);
     // An isolated point is a sparse sample (a far wall at grazing incidence): the scan's
     // closest point to it is a different sample, so a point-to-point pull there is
     // spurious -- in a featureless corridor it would invent a constraint along the axis.
@@ -135,6 +158,28 @@ PointNeighbor NearestFromHint(const ReferenceModel& model, const Eigen::Vector2d
     const double d2_m2 = (model.cloud.points_m[*hint] - q).squaredNorm();
     if (4.0 * d2_m2 * (1.0 + 1e-6) < model.other2_m2[*hint]) {
       return d2_m2 <= bound2_m2 ? PointNeighbor{*hint, d2_m2} : PointNeighbor{};
+    }
+  }
+  // Second shortcut: the best of the hint and its listed neighbours, by (distance, index)
+  // within the bound, is the answer when it (or the bound) is nearer than reach - d(q, hint):
+  // any unlisted point is at least that far from q. 1e-9 m dwarfs the round-off (~1e-14 m).
+  if (*hint >= 0 && !model.near_count.empty()) {
+    const Eigen::Vector2d& h_m = model.cloud.points_m[*hint];
+    const double dh_m = std::sqrt((h_m - q).squaredNorm());
+    const int* ids = &model.near_ids[static_cast<std::size_t>(*hint) * PointKdTree::kMaxK];
+    PointNeighbor best{-1, bound2_m2};
+    auto offer = [&](int index) {
+      const double d2_m2 = (model.cloud.points_m[index] - q).squaredNorm();
+      if (d2_m2 < best.distance2_m2 || (d2_m2 == best.distance2_m2 && (best.index < 0 || index < best.index))) {
+        best = PointNeighbor{index, d2_m2};
+      }
+    };
+    offer(*hint);
+    for (int j = 0; j < model.near_count[*hint]; ++j) offer(ids[j]);
+    if (std::sqrt(best.distance2_m2) + dh_m + 1e-9 < model.reach_m[*hint]) {
+      if (best.index < 0) best = PointNeighbor{};
+      *hint = best.index;
+      return best;
     }
   }
   const PointNeighbor nn = model.tree.Nearest(q, bound2_m2, *hint);
