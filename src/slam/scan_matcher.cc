@@ -567,11 +567,20 @@ ScanReference::ScanReference(const std::vector<PlacedScanLines>& parts, const Sc
   }
   // The nearest other point of the stack (a lower bound capped at the normal radius, as
   // LineNormal gives it): NearestFromHint's shortcut must see the other scans' points too.
+  // The search takes normal_neighbors (>= 3) rather than 2: the first other of the list is
+  // the same, and the list with its reach feeds NearestFromHint's second shortcut.
   model.other2_m2.assign(n, params.normal_radius_m * params.normal_radius_m);
-  PointNeighbor neighbors[2];
+  const int k = static_cast<int>(params.normal_neighbors);
+  model.near_ids.resize(n * PointKdTree::kMaxK);
+  model.near_count.resize(n);
+  model.reach_m.resize(n);
+  PointNeighbor neighbors[PointKdTree::kMaxK];
   for (std::size_t i = 0; i < n; ++i) {
     const int hint = static_cast<int>(i);
-    const int count = model.tree.KNearest(model.cloud.points_m[i], 2, model.other2_m2[i], &hint, 1, neighbors);
+    const int count = model.tree.KNearest(model.cloud.points_m[i], k, model.other2_m2[i], &hint, 1, neighbors);
+    for (int j = 0; j < count; ++j) model.near_ids[i * PointKdTree::kMaxK + j] = neighbors[j].index;
+    model.near_count[i] = static_cast<unsigned char>(count);
+    model.reach_m[i] = count < k ? params.normal_radius_m : std::sqrt(neighbors[count - 1].distance2_m2);
     for (int j = 0; j < count; ++j) {
       if (neighbors[j].index != hint) {
         model.other2_m2[i] = std::min(model.other2_m2[i], neighbors[j].distance2_m2);
