@@ -17,8 +17,6 @@
 namespace adit::slam {
 namespace {
 
-Pose2 ToPose2(const GraphPose& p) { return Pose2{p.x_m, p.y_m, p.yaw_rad}; }
-
 bool Finite(const GraphPose& p) { return std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.yaw_rad); }
 
 // Why an edge cannot be a constraint of a graph with `vertices` vertices; empty when it can.
@@ -213,8 +211,8 @@ std::int64_t DataAssociationTree::Required(std::int64_t decision) const {
 void DataAssociationTree::Extend(std::vector<GraphPose>* poses, std::int64_t active) const {
   for (auto v = static_cast<std::int64_t>(poses->size()); v < active; ++v) {
     const std::int64_t u = tree_parent_[v];
-    const Pose2 T_u_v = Between(ToPose2(base_.vertices[u].T_world_vertex), ToPose2(base_.vertices[v].T_world_vertex));
-    const Pose2 T_world_v = ToPose2((*poses)[u]) * T_u_v;
+    const Pose2 T_u_v = Between(FromGraph(base_.vertices[u].T_world_vertex), FromGraph(base_.vertices[v].T_world_vertex));
+    const Pose2 T_world_v = FromGraph((*poses)[u]) * T_u_v;
     poses->push_back(GraphPose{T_world_v.x_m, T_world_v.y_m, T_world_v.yaw_rad});
   }
 }

@@ -17,6 +17,8 @@
 
 #include <Eigen/Core>
 
+#include "base/pose2.h"
+
 namespace adit::slam {
 
 using Vector3 = Eigen::Matrix<double, 3, 1>;
@@ -30,6 +32,19 @@ struct GraphPose {
   double y_m = 0.0;
   double yaw_rad = 0.0;
 };
+
+// The same pose as the rest of the code's Pose2 (slam2d, scan_refinement, the tree).
+inline GraphPose ToGraph(const Pose2& pose) { return {pose.x_m, pose.y_m, pose.yaw_rad}; }
+inline Pose2 FromGraph(const GraphPose& pose) { return {pose.x_m, pose.y_m, pose.yaw_rad}; }
+
+// An edge information of independent axes: sigma_m on x and y, sigma_rad on yaw.
+inline Matrix3 DiagonalInformation(double sigma_m, double sigma_rad) {
+  Matrix3 information = Matrix3::Zero();
+  information(0, 0) = 1.0 / (sigma_m * sigma_m);
+  information(1, 1) = 1.0 / (sigma_m * sigma_m);
+  information(2, 2) = 1.0 / (sigma_rad * sigma_rad);
+  return information;
+}
 
 struct GraphVertex {
   std::int64_t id = 0;  // the id in the file; vertices are addressed by index elsewhere

@@ -10,19 +10,12 @@
 namespace adit::slam {
 namespace {
 
-GraphPose ToGraph(const Pose2& pose) { return {pose.x_m, pose.y_m, pose.yaw_rad}; }
-Pose2 FromGraph(const GraphPose& pose) { return {pose.x_m, pose.y_m, pose.yaw_rad}; }
-
 Matrix3 SequentialInformation(const Pose2& step, const ScanRefinementParams& p) {
   const double d = std::hypot(step.x_m, step.y_m);
   const double a = std::abs(step.yaw_rad);
   const double sigma_m = p.sequential_sigma_m + p.sequential_sigma_m_per_m * d;
   const double sigma_rad = p.sequential_sigma_rad + p.sequential_sigma_rad_per_m * d + p.sequential_sigma_rad_per_rad * a;
-  Matrix3 information = Matrix3::Zero();
-  information(0, 0) = 1.0 / (sigma_m * sigma_m);
-  information(1, 1) = 1.0 / (sigma_m * sigma_m);
-  information(2, 2) = 1.0 / (sigma_rad * sigma_rad);
-  return information;
+  return DiagonalInformation(sigma_m, sigma_rad);
 }
 
 using Cell = std::pair<std::int64_t, std::int64_t>;
@@ -42,7 +35,7 @@ struct CrossStats {
 template <class Prepare>
 void AddCrossEdges(const std::vector<Pose2>& pose, const std::vector<double>& path_m, const ScanRefinementParams& params,
                    Prepare& prepare, const std::vector<PointCloud2>& clouds, const std::vector<ScanLines>& lines,
-                   std::int64_t base, PoseGraph* graph, CrossStats* cs, std::vector<CrossEdgeRecord>* records) {
+                   const std::vector<TimeUs>& key_time_us, std::int64_t base, PoseGraph* graph, CrossStats* cs, std::vector<CrossEdgeRecord>* records) {
   const std::size_t n = pose.size();
   // Key scans binned in cells of the pair distance (an ordered map: deterministic).
   const double cell_m = params.pair_distance_m_max;
@@ -106,10 +99,8 @@ void AddCrossEdges(const std::vector<Pose2>& pose, const std::vector<double>& pa
       Matrix3 information = params.information_scale * match.information;
       information = 0.5 * (information + information.transpose()).eval();
       graph->edges.push_back({base + static_cast<std::int64_t>(j), base + static_cast<std::int64_t>(i), ToGraph(match.T_ref_scan), information});
-      records->push_back({0, 0, std::hypot(correction.x_m, correction.y_m), std::abs(correction.yaw_rad),
-                          match.inlier_fraction, match.degenerate});
-      records->back().from_us = static_cast<TimeUs>(j);  // key indices; stamps filled by the caller
-      records->back().to_us = static_cast<TimeUs>(i);
+      records->push_back({key_time_us[j], key_time_us[i], std::hypot(correction.x_m, correction.y_m),
+                          std::abs(correction.yaw_rad), match.inlier_fraction, match.degenerate});
       ++linked;
     }
   }
@@ -185,8 +176,10 @@ ScanRefinementResult RefineScans(const std::vector<StampedPose>& trajectory, con
   if (n < 2) return result;
   std::vector<Pose2> pose(n);
   std::vector<double> path_m(n, 0.0);
+  std::vector<TimeUs> key_time_us(n);
   for (std::size_t k = 0; k < n; ++k) {
     pose[k] = trajectory[key[k]].T_map_base;
+    key_time_us[k] = trajectory[key[k]].time_us;
     if (k > 0) path_m[k] = path_m[k - 1] + std::hypot(pose[k].x_m - pose[k - 1].x_m, pose[k].y_m - pose[k - 1].y_m);
   }
 
@@ -206,9 +199,7 @@ ScanRefinementResult RefineScans(const std::vector<StampedPose>& trajectory, con
   // global shape the local-map graph's loops and odometry edges gave is kept where no
   // cross-pass edge says otherwise.
   if (priors) {
-    Matrix3 information = Matrix3::Zero();
-    information(0, 0) = information(1, 1) = 1.0 / (params.prior_sigma_m * params.prior_sigma_m);
-    information(2, 2) = 1.0 / (params.prior_sigma_rad * params.prior_sigma_rad);
+    const Matrix3 information = DiagonalInformation(params.prior_sigma_m, params.prior_sigma_rad);
     for (std::size_t k = 0; k < n; ++k) graph.edges.push_back({0, base + static_cast<std::int64_t>(k), ToGraph(pose[k]), information});
   }
   st.sequential_edges = static_cast<std::int64_t>(n - 1);
@@ -233,11 +224,7 @@ ScanRefinementResult RefineScans(const std::vector<StampedPose>& trajectory, con
     for (std::size_t k = 0; k < n; ++k) graph.vertices[static_cast<std::size_t>(base) + k].T_world_vertex = ToGraph(current[k]);
     CrossStats cs;
     result.cross_edges.clear();
-    AddCrossEdges(current, path_m, params, prepare, clouds, lines, base, &graph, &cs, &result.cross_edges);
-    for (CrossEdgeRecord& r : result.cross_edges) {
-      r.from_us = trajectory[key[static_cast<std::size_t>(r.from_us)]].time_us;
-      r.to_us = trajectory[key[static_cast<std::size_t>(r.to_us)]].time_us;
-    }
+    AddCrossEdges(current, path_m, params, prepare, clouds, lines, key_time_us, base, &graph, &cs, &result.cross_edges);
     st.candidates = cs.candidates;
     st.rejected_match = cs.rejected_match;
     st.rejected_inliers = cs.rejected_inliers;

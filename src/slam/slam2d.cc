@@ -11,17 +11,6 @@
 namespace adit::slam {
 namespace {
 
-GraphPose ToGraph(const Pose2& pose) { return {pose.x_m, pose.y_m, pose.yaw_rad}; }
-Pose2 FromGraph(const GraphPose& pose) { return {pose.x_m, pose.y_m, pose.yaw_rad}; }
-
-Matrix3 DiagonalInformation(double sigma_m, double sigma_rad) {
-  Matrix3 information = Matrix3::Zero();
-  information(0, 0) = 1.0 / (sigma_m * sigma_m);
-  information(1, 1) = 1.0 / (sigma_m * sigma_m);
-  information(2, 2) = 1.0 / (sigma_rad * sigma_rad);
-  return information;
-}
-
 // The points of a scan closer than range_m_max to the laser (far returns are sparse and,
 // in a local map, only add error to a map-to-map alignment).
 PointCloud2 NearPoints(const PointCloud2& cloud_base, const MountPose& T_base_sensor, double range_m_max) {
