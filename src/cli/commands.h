@@ -30,7 +30,7 @@ struct ReplayArgs {
 };
 int RunReplay(const ReplayArgs& args);
 
-int RunParamsPrint(const std::string& params_path);
+int RunParamsPrint(const std::string& params_path, bool map);  // map: adit map's tree
 
 struct OptimizeArgs {
   std::string graph;              // g2o or TORO text
@@ -49,8 +49,9 @@ struct MapArgs {
   bool no_loop_closure = false;
   bool no_grid = false;          // skip the occupancy grid
   bool quiet = false;            // no progress on stderr
-  std::string params_path;       // core params YAML; its slam section is used (empty: defaults)
-  bool refine_scans = false;     // scan-level refinement after SLAM (slam/scan_refinement.h)
+  std::string params_path;       // adit map's params YAML (cli/params_file.h; empty: defaults)
+  bool refine_scans = false;     // force the scan-level refinement on (slam/scan_refinement.h)
+  bool no_refine_scans = false;  // switch it off (it is on by default)
   std::vector<std::string> refine_params;  // NAME=VALUE overrides of ScanRefinementParams
 };
 int RunMap(const MapArgs& args);

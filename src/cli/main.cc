@@ -46,6 +46,8 @@ int main(int argc, char** argv) {
   std::string params_path;
   CLI::App* print = params->add_subcommand("print", "print the resolved parameter tree with units and reasons");
   print->add_option("--params", params_path, "YAML file overriding the defaults");
+  bool print_map = false;
+  print->add_flag("--map", print_map, "adit map's tree: the core's plus its scan_refinement group");
 
   OptimizeArgs optimize_args;
   CLI::App* optimize = app.add_subcommand("optimize", "optimise a 2-D pose graph (g2o or TORO); prints chi2, iterations and times as JSON");
@@ -64,9 +66,10 @@ int main(int argc, char** argv) {
   map->add_flag("--no-loop-closure", map_args.no_loop_closure, "consecutive edges only");
   map->add_flag("--no-grid", map_args.no_grid, "do not render the occupancy grid");
   map->add_flag("--quiet", map_args.quiet, "no progress on stderr");
-  map->add_option("--params", map_args.params_path, "the core's YAML params file (as adit replay's); its slam section is used")->check(CLI::ExistingFile);
-  map->add_flag("--refine-scans", map_args.refine_scans, "refine every key scan's pose in a scan-level pose graph with cross-pass scan matches (slam/scan_refinement.h)");
-  map->add_option("--refine-param", map_args.refine_params, "NAME=VALUE: a scan refinement parameter (e.g. match_every=3, matcher.iterations_max=20); implies --refine-scans");
+  map->add_option("--params", map_args.params_path, "YAML params file: the core's tree (its slam section is used) plus scan_refinement (adit params print --map)")->check(CLI::ExistingFile);
+  CLI::Option* refine_on = map->add_flag("--refine-scans", map_args.refine_scans, "run the scan-level refinement even if the params file switches it off (it is on by default)");
+  CLI::Option* refine_param = map->add_option("--refine-param", map_args.refine_params, "NAME=VALUE: a scan refinement parameter (e.g. match_every=3, matcher.iterations_max=20); implies --refine-scans");
+  map->add_flag("--no-refine-scans", map_args.no_refine_scans, "skip the scan-level refinement: Slam2d's own trajectory (the core's)")->excludes(refine_on)->excludes(refine_param);
 
   CLI::App* eval = app.add_subcommand("eval", "evaluate trajectories");
   eval->require_subcommand(1);
@@ -124,7 +127,7 @@ int main(int argc, char** argv) {
   if (*check) return RunLogCheck(log_path);
   if (*cat) return RunLogCat(log_path);
   if (*replay) return RunReplay(replay_args);
-  if (*print) return RunParamsPrint(params_path);
+  if (*print) return RunParamsPrint(params_path, print_map);
   if (*optimize) return RunOptimize(optimize_args);
 #ifdef ADIT_HAVE_RUN
   if (*run) return RunRun(run_args);

@@ -1,15 +1,17 @@
 // `adit map LOG --out DIR [--no-odometry] [--odometry-only] [--no-loop-closure] [--params FILE]
-//  [--refine-scans] [--refine-param NAME=VALUE]...`: offline 2-D SLAM (slam/slam2d.h) over a frame log,
-// a ROS 1 bag (.bag) or a CARMEN log; with --refine-scans, Slam2d's trajectory is then refined by a
-// scan-level pose graph (slam/scan_refinement.h), and the trajectory, grid and 3-D products use the
-// refined poses (graph.g2o stays the local-map graph). Writes
+//  [--no-refine-scans] [--refine-param NAME=VALUE]...`: offline 2-D SLAM (slam/slam2d.h) over a frame
+// log, a ROS 1 bag (.bag) or a CARMEN log. Slam2d's trajectory is then refined by a scan-level pose
+// graph (slam/scan_refinement.h; on unless --no-refine-scans or the params file's
+// scan_refinement.enabled: false), and the trajectory, grid and 3-D products use the refined poses
+// (graph.g2o stays the local-map graph). FILE is the core's params tree plus a scan_refinement
+// group (cli/params_file.h; `adit params print --map` shows it). Writes
 //   DIR/trajectory.tum   one pose per scan at the scan's own stamp (TUM, for evo and
 //                        `adit eval relations`)
 //   DIR/graph.g2o        the optimised graph of local maps
 //   DIR/map.pgm, map.yaml, map.png   the occupancy grid (ROS map_server form) and a picture
 //   DIR/summary.json     counts (scans, fallbacks, relocalizations, local maps, loop closures)
 //   DIR/loop_closures.jsonl  every loop-closure candidate matched: accepted, or why not
-//   DIR/scan_edges.jsonl     --refine-scans: every cross-pass edge (scan stamps, correction, inliers);
+//   DIR/scan_edges.jsonl     with the refinement: every cross-pass edge (scan stamps, correction, inliers);
 //                            summary.json "scan_refinement" has its counts
 // and, when the log has upward, vertical or tilt lasers (mapping/volumetric_map.h):
 //   DIR/cloud.ply, mesh.ply   the 3-D point cloud and the cross-section mesh (PLY)
@@ -455,11 +457,12 @@ void RefineRun(const LoadedLog& log, int laser_id, const slam::ScanRefinementPar
 int RunMap(const MapArgs& args) {
   const Clock::time_point start = Clock::now();
   // Params first: a bad file fails before the (long) log load and before DIR is made.
-  Outcome<CoreParams> core_params = LoadCoreParams(args.params_path);
-  if (!core_params.ok()) return Fail(core_params.error().message, 1);
-  // So is a bad --refine-param.
-  const bool refine_scans = args.refine_scans || !args.refine_params.empty();
-  slam::ScanRefinementParams refine;
+  Outcome<MapParams> map_params = LoadMapParams(args.params_path);
+  if (!map_params.ok()) return Fail(map_params.error().message, 1);
+  // So is a bad --refine-param. The flags override the file's scan_refinement.enabled.
+  slam::ScanRefinementParams refine = map_params.value().refinement;
+  const bool refine_scans =
+      !args.no_refine_scans && (map_params.value().refine_scans || args.refine_scans || !args.refine_params.empty());
   ParamGroup refine_tree = DescribeParams(refine, "scan_refinement");
   for (const std::string& a : args.refine_params) {
     if (Status s = SetParam(&refine_tree, a)) return Fail(s->message, 1);
@@ -481,7 +484,7 @@ int RunMap(const MapArgs& args) {
     run.trajectory = OdometryAtScans(log.value(), laser_id, odom_id);
     run.summary = JsonLine().Int("scans", static_cast<std::int64_t>(run.trajectory.size())).Str("mode", "odometry_only").Finish();
   } else {
-    slam::Slam2dParams params = core_params.value().slam;
+    slam::Slam2dParams params = map_params.value().core.slam;
     // The flags can only switch off what the params file (or the default) switched on.
     params.use_odometry = params.use_odometry && !args.no_odometry && odom_id >= 0;
     params.loop_closure.enabled = params.loop_closure.enabled && !args.no_loop_closure;

@@ -1,4 +1,4 @@
-// `adit params print [--params FILE]`.
+// `adit params print [--params FILE] [--map]`.
 #include <cstdio>
 
 #include "cli/commands.h"
@@ -7,7 +7,16 @@
 
 namespace adit::cli {
 
-int RunParamsPrint(const std::string& params_path) {
+int RunParamsPrint(const std::string& params_path, bool map) {
+  if (map) {
+    Outcome<MapParams> params = LoadMapParams(params_path);
+    if (!params.ok()) {
+      std::fprintf(stderr, "adit: %s\n", params.error().message.c_str());
+      return 1;
+    }
+    std::fputs(PrintParamsYaml(DescribeMapParams(params.value())).c_str(), stdout);
+    return 0;
+  }
   Outcome<CoreParams> params = LoadCoreParams(params_path);
   if (!params.ok()) {
     std::fprintf(stderr, "adit: %s\n", params.error().message.c_str());

@@ -5,7 +5,7 @@
 # all relations and those under 3 s, with the user CPU of each map run), one at a time, niced.
 #
 #   tests/bench/slam_eval.sh ADIT OUTDIR [adit map options...]
-#   e.g. tests/bench/slam_eval.sh build/src/cli/adit /tmp/eval --refine-scans
+#   e.g. tests/bench/slam_eval.sh build/src/cli/adit /tmp/eval --no-refine-scans
 #
 # One line per case goes to OUTDIR/res.txt (and stdout). The simulator's logs are made once
 # with `adit run` into OUTDIR/sim_* and reused when OUTDIR is run again. The real logs come

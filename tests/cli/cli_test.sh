@@ -90,12 +90,52 @@ contains "map names the params file, line and key" "$work/out" "bad.yaml:2: unkn
 [ ! -e "$work/map_bad" ] && echo "ok   map with bad params creates no output folder" ||
   { echo "FAIL map with bad params created its output folder"; failures=$((failures + 1)); }
 
-# --refine-scans: the scan-level refinement after SLAM; one pose per scan as before. A bad
-# --refine-param fails before the log is read and makes no output folder.
-"$adit" map "$root/fixtures/logs/intel-first60s.bag" --out "$work/map_refined" --no-grid --quiet --refine-scans > "$work/out" 2>&1
-expect "map --refine-scans" 0 $?
-expect "map --refine-scans writes one TUM pose per scan" "$scans" "$(wc -l < "$work/map_refined/trajectory.tum")"
-contains "map --refine-scans reports its counts" "$work/map_refined/summary.json" '"scan_refinement":{"key_scans":'
+# The scan-level refinement after SLAM is on by default; one pose per scan as before. fr079's
+# first minute has a revisit, so the refinement moves the trajectory there.
+# --no-refine-scans and the params file's scan_refinement.enabled: false switch it off (the
+# same bytes); --refine-scans switches it back on against the file. A bad --refine-param fails
+# before the log is read and makes no output folder.
+fr079="$root/fixtures/logs/fr079-first60s.bag"
+"$adit" map "$fr079" --out "$work/map_refined" --no-grid --quiet > "$work/out" 2>&1
+expect "map fr079 (refinement on by default)" 0 $?
+contains "map reports the refinement's counts" "$work/map_refined/summary.json" '"scan_refinement":{"key_scans":'
+contains "map's refinement is applied on fr079" "$work/map_refined/summary.json" '"applied":true'
+[ -s "$work/map_refined/scan_edges.jsonl" ] && echo "ok   map writes the cross-pass edges" ||
+  { echo "FAIL map wrote no scan_edges.jsonl"; failures=$((failures + 1)); }
+"$adit" map "$fr079" --out "$work/map_unrefined" --no-grid --quiet --no-refine-scans > /dev/null 2>&1
+expect "map --no-refine-scans" 0 $?
+! grep -q scan_refinement "$work/map_unrefined/summary.json" && [ ! -e "$work/map_unrefined/scan_edges.jsonl" ] &&
+  ! cmp -s "$work/map_unrefined/trajectory.tum" "$work/map_refined/trajectory.tum" &&
+  echo "ok   map --no-refine-scans: no refinement, another trajectory" ||
+  { echo "FAIL map --no-refine-scans still refined (or the refinement changed nothing)"; failures=$((failures + 1)); }
+printf 'scan_refinement:\n  enabled: false\n' > "$work/norefine.yaml"
+"$adit" map "$fr079" --out "$work/map_filenoref" --no-grid --quiet --params "$work/norefine.yaml" > /dev/null 2>&1
+expect "map with scan_refinement.enabled: false in the params file" 0 $?
+cmp -s "$work/map_filenoref/trajectory.tum" "$work/map_unrefined/trajectory.tum" &&
+  echo "ok   map: the params file's scan_refinement.enabled: false = --no-refine-scans" ||
+  { echo "FAIL map: the params file's scan_refinement.enabled: false was not kept"; failures=$((failures + 1)); }
+"$adit" map "$fr079" --out "$work/map_fileforce" --no-grid --quiet --params "$work/norefine.yaml" --refine-scans > /dev/null 2>&1
+expect "map --refine-scans against the file" 0 $?
+cmp -s "$work/map_fileforce/trajectory.tum" "$work/map_refined/trajectory.tum" &&
+  echo "ok   map --refine-scans overrides the file's enabled: false" ||
+  { echo "FAIL map --refine-scans did not override the file"; failures=$((failures + 1)); }
+# The file's refinement parameters are used: every match rejected gives the unrefined bytes.
+printf 'scan_refinement:\n  correction_m_max: 0.000000001\n  correction_rad_max: 0.000000001\n' > "$work/strict.yaml"
+"$adit" map "$fr079" --out "$work/map_strict" --no-grid --quiet --params "$work/strict.yaml" > /dev/null 2>&1
+expect "map with scan_refinement parameters in the params file" 0 $?
+cmp -s "$work/map_strict/trajectory.tum" "$work/map_unrefined/trajectory.tum" &&
+  echo "ok   map: the params file's scan_refinement fields are used" ||
+  { echo "FAIL map: the params file's scan_refinement fields were ignored"; failures=$((failures + 1)); }
+printf 'slam:\n  recent_scans: 5\nscan_refinement:\n  match_evry: 3\n' > "$work/badref.yaml"
+"$adit" map "$fr079" --out "$work/map_badfile" --params "$work/badref.yaml" > "$work/out" 2>&1
+expect "map with a bad scan_refinement key" 1 $?
+contains "map names the file, line and refinement key" "$work/out" "badref.yaml:4: unknown key 'scan_refinement.match_evry'"
+"$adit" map "$fr079" --out "$work/map_both" --refine-scans --no-refine-scans > /dev/null 2>&1
+[ $? -ne 0 ] && [ ! -e "$work/map_both" ] && echo "ok   map --refine-scans --no-refine-scans is refused" ||
+  { echo "FAIL map accepted --refine-scans with --no-refine-scans"; failures=$((failures + 1)); }
+"$adit" params print --map > "$work/mapparams.yaml"
+expect "params print --map" 0 $?
+contains "params print --map shows the refinement group" "$work/mapparams.yaml" "scan_refinement:  # adit map only"
 "$adit" map "$root/fixtures/logs/intel-first60s.bag" --out "$work/map_badref" --refine-param match_evry=3 > "$work/out" 2>&1
 expect "map with a bad --refine-param" 1 $?
 contains "map names the bad --refine-param" "$work/out" "--refine-param match_evry=3: no parameter match_evry"
