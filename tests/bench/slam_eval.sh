@@ -10,7 +10,7 @@
 # One line per case goes to OUTDIR/res.txt (and stdout). The simulator's logs are made once
 # with `adit run` into OUTDIR/sim_* and reused when OUTDIR is run again. The real logs come
 # from ADIT_DATA (default: ../shared/data next to the repository). Not run by CI: it takes
-# 5-10 minutes and reads the shared data.
+# about 2 minutes on an idle 2-core machine (longer when shared) and reads the shared data.
 set -u
 if [ $# -lt 2 ]; then
   echo "usage: $0 ADIT OUTDIR [adit map options...]" >&2
