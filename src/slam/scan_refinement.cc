@@ -1,6 +1,7 @@
 #include "slam/scan_refinement.h"
 
 #include <algorithm>
+#include <bitset>
 #include <cmath>
 #include <map>
 #include <utility>
@@ -31,77 +32,255 @@ struct CrossStats {
   std::int64_t rejected_correction = 0;
 };
 
+// Step 3b's co-visibility test. A key scan's range profile: the nearest point's range per
+// bearing bin from the base origin (0: nothing seen); bins of the "diamond angle" (a monotonic
+// stand-in for atan2 in [0, 4), ~0.7-1.4 degrees a bin at 360 bins), cheaper than atan2.
+constexpr int kProfileBins = 360;
+constexpr int kCovisibilitySamples = 64;  // one bit each in a std::uint64_t
+
+int ProfileBin(double x, double y) {
+  const double ax = std::abs(x);
+  const double ay = std::abs(y);
+  if (ax + ay == 0.0) return -1;
+  const double a = y >= 0.0 ? (x >= 0.0 ? y / (ax + ay) : 1.0 + ax / (ax + ay)) : (x < 0.0 ? 2.0 + ay / (ax + ay) : 3.0 + ax / (ax + ay));
+  return std::clamp(static_cast<int>(a * (kProfileBins / 4.0)), 0, kProfileBins - 1);
+}
+
+std::vector<float> RangeProfile(const PointCloud2& cloud) {
+  std::vector<float> profile(kProfileBins, 0.0f);
+  for (const Eigen::Vector2d& p : cloud.points_m) {
+    if (!p.allFinite()) continue;
+    const int b = ProfileBin(p.x(), p.y());
+    if (b < 0) continue;
+    float& seen = profile[static_cast<std::size_t>(b)];
+    const float r = static_cast<float>(p.norm());
+    if (seen == 0.0f || r < seen) seen = r;
+  }
+  return profile;
+}
+
+// Which of `samples` (points of scan i in the world frame) key scan m at `pose_m` saw too: the
+// point's bin (or a neighbour) holds a range within tolerance_m of the point's range (the
+// same surface, not one in front of it or behind it).
+std::uint64_t CovisibleMask(const std::vector<Eigen::Vector2d>& samples, const Pose2& pose_m, const std::vector<float>& profile,
+                            double tolerance_m) {
+  const double c = std::cos(pose_m.yaw_rad);
+  const double s = std::sin(pose_m.yaw_rad);
+  std::uint64_t mask = 0;
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const double dx = samples[k].x() - pose_m.x_m;
+    const double dy = samples[k].y() - pose_m.y_m;
+    const double x = c * dx + s * dy;
+    const double y = -s * dx + c * dy;
+    const int b = ProfileBin(x, y);
+    if (b < 0) continue;
+    const double r = std::sqrt(x * x + y * y);
+    for (int db = -1; db <= 1; ++db) {
+      const float seen = profile[static_cast<std::size_t>((b + db + kProfileBins) % kProfileBins)];
+      if (seen > 0.0f && std::abs(static_cast<double>(seen) - r) <= tolerance_m) {
+        mask |= std::uint64_t{1} << k;
+        break;
+      }
+    }
+  }
+  return mask;
+}
+
+int Count(std::uint64_t mask) { return static_cast<int>(std::bitset<64>(mask).count()); }
+
+// One cross-pass match to try: the earlier pass's key scan j the edge starts at, and the key
+// scans of j's pass making the reference (j among them).
+struct CrossCandidate {
+  std::size_t j = 0;
+  std::vector<std::size_t> reference;
+};
+
+// Step 3a (covisibility_radius_m == 0): key scans j within pair_distance_m_max, ranked by
+// distance plus weighted heading difference, one per pass; the reference j-n..j+n.
+std::vector<CrossCandidate> NearbyCandidates(std::size_t i, const std::vector<Pose2>& pose, const std::vector<double>& path_m,
+                                             const ScanRefinementParams& params,
+                                             const std::map<Cell, std::vector<std::size_t>>& cells, double cell_m) {
+  const std::size_t n = pose.size();
+  const double pass_gap = params.pass_path_m_min;
+  std::vector<std::pair<double, std::size_t>> ranked;
+  const Cell c = CellOf(pose[i], cell_m);
+  for (std::int64_t dx = -1; dx <= 1; ++dx) {
+    for (std::int64_t dy = -1; dy <= 1; ++dy) {
+      auto it = cells.find({c.first + dx, c.second + dy});
+      if (it == cells.end()) continue;
+      for (std::size_t j : it->second) {
+        if (j >= i || path_m[i] - path_m[j] < pass_gap) continue;
+        const double d = std::hypot(pose[i].x_m - pose[j].x_m, pose[i].y_m - pose[j].y_m);
+        if (d > params.pair_distance_m_max) continue;
+        const double dyaw = std::abs(WrapAngle(pose[i].yaw_rad - pose[j].yaw_rad));
+        if (dyaw > params.pair_yaw_rad_max) continue;
+        ranked.push_back({d + params.pair_yaw_weight_m_per_rad * dyaw, j});
+      }
+    }
+  }
+  std::sort(ranked.begin(), ranked.end());
+  std::vector<CrossCandidate> out;
+  for (const auto& [d, j] : ranked) {
+    if (static_cast<std::int64_t>(out.size()) >= params.candidates_per_scan_max) break;
+    bool same_pass = false;
+    for (const CrossCandidate& t : out) same_pass = same_pass || std::abs(path_m[t.j] - path_m[j]) < pass_gap;
+    if (same_pass) continue;
+    CrossCandidate cand;
+    cand.j = j;
+    const std::size_t lo = j >= static_cast<std::size_t>(params.reference_neighbors) ? j - params.reference_neighbors : 0;
+    const std::size_t hi = std::min(n - 1, j + static_cast<std::size_t>(params.reference_neighbors));
+    for (std::size_t m = lo; m <= hi; ++m) cand.reference.push_back(m);
+    out.push_back(std::move(cand));
+  }
+  return out;
+}
+
+// Step 3b (covisibility_radius_m > 0): the earlier passes' key scans within
+// covisibility_radius_m that saw the surfaces scan i sees (CovisibleMask over 64 of i's points,
+// at any heading: a pass the other way saw them from metres ahead, looking back), best first,
+// one pivot j per pass; its reference grows greedily by the scan of j's pass that covers most
+// of i's samples not yet covered, up to reference_scans_max scans.
+template <class Prepare>
+std::vector<CrossCandidate> CovisibleCandidates(std::size_t i, const std::vector<Pose2>& pose, const std::vector<double>& path_m,
+                                                const ScanRefinementParams& params,
+                                                const std::map<Cell, std::vector<std::size_t>>& cells, double cell_m,
+                                                Prepare& prepare, const std::vector<PointCloud2>& clouds,
+                                                std::vector<std::vector<float>>& profiles) {
+  const double pass_gap = params.pass_path_m_min;
+  std::vector<CrossCandidate> out;
+  const PointCloud2& cloud = clouds[i];
+  std::vector<Eigen::Vector2d> samples;
+  std::vector<Eigen::Vector2d> finite;
+  for (const Eigen::Vector2d& p : cloud.points_m) {
+    if (p.allFinite()) finite.push_back(p);
+  }
+  if (finite.empty()) return out;
+  const std::size_t count = std::min<std::size_t>(kCovisibilitySamples, finite.size());
+  const double ci = std::cos(pose[i].yaw_rad);
+  const double si = std::sin(pose[i].yaw_rad);
+  for (std::size_t k = 0; k < count; ++k) {
+    const Eigen::Vector2d& p = finite[k * finite.size() / count];
+    samples.emplace_back(pose[i].x_m + ci * p.x() - si * p.y(), pose[i].y_m + si * p.x() + ci * p.y());
+  }
+  const int need = static_cast<int>(std::ceil(params.covisible_fraction_min * static_cast<double>(count)));
+  struct Seen {
+    int count;
+    std::size_t m;
+    std::uint64_t mask;
+  };
+  std::vector<Seen> seen;
+  const Cell c = CellOf(pose[i], cell_m);
+  for (std::int64_t dx = -1; dx <= 1; ++dx) {
+    for (std::int64_t dy = -1; dy <= 1; ++dy) {
+      auto it = cells.find({c.first + dx, c.second + dy});
+      if (it == cells.end()) continue;
+      for (std::size_t m : it->second) {
+        if (m >= i || m % static_cast<std::size_t>(params.covisibility_stride) != 0 || path_m[i] - path_m[m] < pass_gap) continue;
+        if (std::hypot(pose[i].x_m - pose[m].x_m, pose[i].y_m - pose[m].y_m) > params.covisibility_radius_m) continue;
+        if (profiles[m].empty()) {
+          prepare(m);
+          profiles[m] = RangeProfile(clouds[m]);
+        }
+        const std::uint64_t mask = CovisibleMask(samples, pose[m], profiles[m], params.covisibility_tolerance_m);
+        if (Count(mask) > 0) seen.push_back({Count(mask), m, mask});
+      }
+    }
+  }
+  // Most covisible first, then the earlier scan (deterministic).
+  std::sort(seen.begin(), seen.end(), [](const Seen& a, const Seen& b) { return a.count != b.count ? a.count > b.count : a.m < b.m; });
+  for (const Seen& pivot : seen) {
+    if (static_cast<std::int64_t>(out.size()) >= params.candidates_per_scan_max || pivot.count < need) break;
+    bool same_pass = false;
+    for (const CrossCandidate& t : out) same_pass = same_pass || std::abs(path_m[t.j] - path_m[pivot.m]) < pass_gap;
+    if (same_pass) continue;
+    CrossCandidate cand;
+    cand.j = pivot.m;
+    cand.reference.push_back(pivot.m);
+    std::uint64_t covered = pivot.mask;
+    std::vector<unsigned char> used(seen.size(), 0);
+    while (static_cast<std::int64_t>(cand.reference.size()) < params.reference_scans_max) {
+      int best_gain = 0;
+      std::size_t best = seen.size();
+      for (std::size_t s = 0; s < seen.size(); ++s) {
+        if (used[s] || seen[s].m == pivot.m || std::abs(path_m[seen[s].m] - path_m[pivot.m]) > params.reference_path_m_max) continue;
+        const int gain = Count(seen[s].mask & ~covered);
+        if (gain > best_gain) {  // ties: the first in `seen`'s order
+          best_gain = gain;
+          best = s;
+        }
+      }
+      if (best == seen.size() || best_gain < params.reference_gain_min) break;
+      used[best] = 1;
+      covered |= seen[best].mask;
+      cand.reference.push_back(seen[best].m);
+    }
+    std::sort(cand.reference.begin(), cand.reference.end());
+    out.push_back(std::move(cand));
+  }
+  return out;
+}
+
 // Step 3 at the estimate `pose`: appends the cross-pass edges to graph->edges.
 template <class Prepare>
 void AddCrossEdges(const std::vector<Pose2>& pose, const std::vector<double>& path_m, const ScanRefinementParams& params,
                    Prepare& prepare, const std::vector<PointCloud2>& clouds, const std::vector<ScanLines>& lines,
-                   const std::vector<TimeUs>& key_time_us, std::int64_t base, PoseGraph* graph, CrossStats* cs, std::vector<CrossEdgeRecord>* records) {
+                   const std::vector<TimeUs>& key_time_us, std::int64_t base, PoseGraph* graph, CrossStats* cs,
+                   std::vector<CrossEdgeRecord>* records) {
   const std::size_t n = pose.size();
-  // Key scans binned in cells of the pair distance (an ordered map: deterministic).
-  const double cell_m = params.pair_distance_m_max;
+  const bool covisible = params.covisibility_mode != 0;
+  // Key scans binned in cells of each search radius (ordered maps: deterministic).
   std::map<Cell, std::vector<std::size_t>> cells;
-  for (std::size_t k = 0; k < n; ++k) cells[CellOf(pose[k], cell_m)].push_back(k);
-  const double pass_gap = params.pass_path_m_min;
+  std::map<Cell, std::vector<std::size_t>> covisible_cells;
+  for (std::size_t k = 0; k < n; ++k) cells[CellOf(pose[k], params.pair_distance_m_max)].push_back(k);
+  if (covisible) {
+    for (std::size_t k = 0; k < n; ++k) covisible_cells[CellOf(pose[k], params.covisibility_radius_m)].push_back(k);
+  }
+  std::vector<std::vector<float>> profiles(covisible ? n : 0);
   for (std::size_t i = 0; i < n; i += static_cast<std::size_t>(params.match_every)) {
-    // Candidates j < i of earlier passes, best first (distance plus weighted heading difference).
-    std::vector<std::pair<double, std::size_t>> candidates;
-    const Cell c = CellOf(pose[i], cell_m);
-    for (std::int64_t dx = -1; dx <= 1; ++dx) {
-      for (std::int64_t dy = -1; dy <= 1; ++dy) {
-        auto it = cells.find({c.first + dx, c.second + dy});
-        if (it == cells.end()) continue;
-        for (std::size_t j : it->second) {
-          if (j >= i || path_m[i] - path_m[j] < pass_gap) continue;
-          const double d = std::hypot(pose[i].x_m - pose[j].x_m, pose[i].y_m - pose[j].y_m);
-          if (d > params.pair_distance_m_max) continue;
-          const double dyaw = std::abs(WrapAngle(pose[i].yaw_rad - pose[j].yaw_rad));
-          if (dyaw > params.pair_yaw_rad_max) continue;
-          candidates.push_back({d + params.pair_yaw_weight_m_per_rad * dyaw, j});
-        }
-      }
-    }
-    if (candidates.empty()) continue;
-    std::sort(candidates.begin(), candidates.end());
-    std::vector<std::size_t> tried;  // one attempt per pass
     std::int64_t linked = 0;
-    for (const auto& [d, j] : candidates) {
-      if (linked >= params.edges_per_scan_max || static_cast<std::int64_t>(tried.size()) >= params.candidates_per_scan_max) break;
-      bool same_pass = false;
-      for (std::size_t t : tried) same_pass = same_pass || std::abs(path_m[t] - path_m[j]) < pass_gap;
-      if (same_pass) continue;
-      tried.push_back(j);
-      ++cs->candidates;
-      prepare(i);
-      const std::size_t lo = j >= static_cast<std::size_t>(params.reference_neighbors) ? j - params.reference_neighbors : 0;
-      const std::size_t hi = std::min(n - 1, j + static_cast<std::size_t>(params.reference_neighbors));
-      std::vector<PlacedScanLines> parts;
-      for (std::size_t m = lo; m <= hi; ++m) {
-        prepare(m);
-        parts.push_back({&lines[m], Between(pose[j], pose[m])});
+    // Step 3a's candidates (mode 0 and 2), then 3b's (mode 1; mode 2 when 3a gave no edge).
+    for (int stage = 0; stage < 2; ++stage) {
+      if (stage == 0 && params.covisibility_mode == 1) continue;
+      if (stage == 1 && (params.covisibility_mode == 0 || linked > 0)) break;
+      if (stage == 1) prepare(i);
+      const std::vector<CrossCandidate> candidates =
+          stage == 0 ? NearbyCandidates(i, pose, path_m, params, cells, params.pair_distance_m_max)
+                     : CovisibleCandidates(i, pose, path_m, params, covisible_cells, params.covisibility_radius_m, prepare, clouds,
+                                           profiles);
+      for (const CrossCandidate& cand : candidates) {
+        if (linked >= params.edges_per_scan_max) break;
+        const std::size_t j = cand.j;
+        ++cs->candidates;
+        prepare(i);
+        std::vector<PlacedScanLines> parts;
+        for (std::size_t m : cand.reference) {
+          prepare(m);
+          parts.push_back({&lines[m], Between(pose[j], pose[m])});
+        }
+        const ScanReference reference(parts, params.matcher);
+        const Pose2 guess = Between(pose[j], pose[i]);
+        const ScanMatchResult match = MatchScansWithPrior(reference, clouds[i], guess, Matrix3::Zero(), params.matcher);
+        if (!match.ok() || !match.converged) {
+          ++cs->rejected_match;
+          continue;
+        }
+        if (match.inlier_fraction < params.inlier_fraction_min) {
+          ++cs->rejected_inliers;
+          continue;
+        }
+        const Pose2 correction = Between(guess, match.T_ref_scan);
+        if (std::hypot(correction.x_m, correction.y_m) > params.correction_m_max ||
+            std::abs(correction.yaw_rad) > params.correction_rad_max) {
+          ++cs->rejected_correction;
+          continue;
+        }
+        Matrix3 information = params.information_scale * match.information;
+        information = 0.5 * (information + information.transpose()).eval();
+        graph->edges.push_back({base + static_cast<std::int64_t>(j), base + static_cast<std::int64_t>(i), ToGraph(match.T_ref_scan), information});
+        records->push_back({key_time_us[j], key_time_us[i], std::hypot(correction.x_m, correction.y_m),
+                            std::abs(correction.yaw_rad), match.inlier_fraction, match.degenerate});
+        ++linked;
       }
-      const ScanReference reference(parts, params.matcher);
-      const Pose2 guess = Between(pose[j], pose[i]);
-      const ScanMatchResult match = MatchScansWithPrior(reference, clouds[i], guess, Matrix3::Zero(), params.matcher);
-      if (!match.ok() || !match.converged) {
-        ++cs->rejected_match;
-        continue;
-      }
-      if (match.inlier_fraction < params.inlier_fraction_min) {
-        ++cs->rejected_inliers;
-        continue;
-      }
-      const Pose2 correction = Between(guess, match.T_ref_scan);
-      if (std::hypot(correction.x_m, correction.y_m) > params.correction_m_max ||
-          std::abs(correction.yaw_rad) > params.correction_rad_max) {
-        ++cs->rejected_correction;
-        continue;
-      }
-      Matrix3 information = params.information_scale * match.information;
-      information = 0.5 * (information + information.transpose()).eval();
-      graph->edges.push_back({base + static_cast<std::int64_t>(j), base + static_cast<std::int64_t>(i), ToGraph(match.T_ref_scan), information});
-      records->push_back({key_time_us[j], key_time_us[i], std::hypot(correction.x_m, correction.y_m),
-                          std::abs(correction.yaw_rad), match.inlier_fraction, match.degenerate});
-      ++linked;
     }
   }
 }
@@ -140,6 +319,14 @@ bool ScanRefinementParams::IsValid(std::string* why) const {
   if (!(pass_path_m_min > 0.0)) return fail("scan_refinement.pass_path_m_min must be > 0");
   if (!(pair_distance_m_max > 0.0) || !(pair_yaw_rad_max >= 0.0) || !(pair_yaw_weight_m_per_rad >= 0.0)) return fail("scan_refinement pair bounds must be > 0");
   if (reference_neighbors < 0 || reference_neighbors > 20) return fail("scan_refinement.reference_neighbors must be in 0..20");
+  if (covisibility_mode < 0 || covisibility_mode > 2) return fail("scan_refinement.covisibility_mode must be 0, 1 or 2");
+  if (!(covisibility_radius_m > 0.0 && covisibility_radius_m <= 50.0)) return fail("scan_refinement.covisibility_radius_m must be in (0, 50]");
+  if (!(covisibility_tolerance_m > 0.0)) return fail("scan_refinement.covisibility_tolerance_m must be > 0");
+  if (!(covisible_fraction_min >= 0.0 && covisible_fraction_min <= 1.0)) return fail("scan_refinement.covisible_fraction_min must be in [0, 1]");
+  if (reference_scans_max < 1 || reference_scans_max > 50) return fail("scan_refinement.reference_scans_max must be in 1..50");
+  if (covisibility_stride < 1) return fail("scan_refinement.covisibility_stride must be >= 1");
+  if (!(reference_path_m_max >= 0.0)) return fail("scan_refinement.reference_path_m_max must be >= 0");
+  if (reference_gain_min < 1 || reference_gain_min > kCovisibilitySamples) return fail("scan_refinement.reference_gain_min must be in 1..64");
   if (edges_per_scan_max < 1 || candidates_per_scan_max < 1) return fail("scan_refinement edge bounds must be >= 1");
   if (!(inlier_fraction_min >= 0.0 && inlier_fraction_min <= 1.0)) return fail("scan_refinement.inlier_fraction_min must be in [0, 1]");
   if (!(correction_m_max > 0.0) || !(correction_rad_max > 0.0)) return fail("scan_refinement correction bounds must be > 0");

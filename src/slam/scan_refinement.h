@@ -76,6 +76,17 @@ struct ScanRefinementParams {
   double pair_yaw_rad_max = 3.15;
   double pair_yaw_weight_m_per_rad = 1.0; // candidates ranked by distance + this x heading difference
   std::int64_t reference_neighbors = 2;   // j-n..j+n in the reference stack
+  // Step 3b: candidates and references by co-visibility: earlier-pass key scans within
+  // covisibility_radius_m that saw the surfaces scan i sees, at any heading. Mode 0: off
+  // (step 3a only); 1: instead of step 3a; 2: after step 3a's, when those gave no edge.
+  std::int64_t covisibility_mode = 1;
+  double covisibility_radius_m = 4.0;
+  std::int64_t covisibility_stride = 2;   // every k-th key scan is a co-visibility candidate
+  double covisibility_tolerance_m = 0.3;  // a sample is seen when m's range at its bearing is this close
+  double covisible_fraction_min = 0.3;    // pivot j: at least this fraction of i's 64 samples seen
+  std::int64_t reference_scans_max = 1;   // scans of j's pass in the reference at most
+  double reference_path_m_max = 10.0;     // ...within this path length of j
+  std::int64_t reference_gain_min = 3;    // a scan joins the reference when it covers this many more samples
   std::int64_t edges_per_scan_max = 2;    // cross-pass edges per matched scan
   std::int64_t candidates_per_scan_max = 4;  // matches tried per scan at most
   double inlier_fraction_min = 0.55;     // a crossing at a large heading difference overlaps less
@@ -159,6 +170,14 @@ void ScanRefinementParams::VisitFields(V& v) {
   v.Field("pair_yaw_rad_max", pair_yaw_rad_max, "rad", "largest heading difference of a candidate");
   v.Field("pair_yaw_weight_m_per_rad", pair_yaw_weight_m_per_rad, "m/rad", "rank of a candidate: distance plus this times the heading difference");
   v.Field("reference_neighbors", reference_neighbors, "", "key scans either side of j in the reference stack");
+  v.Field("covisibility_mode", covisibility_mode, "", "co-visibility candidates: 0 off, 1 instead of distance and heading, 2 when those gave no edge");
+  v.Field("covisibility_radius_m", covisibility_radius_m, "m", "co-visibility candidates: earlier-pass key scans within this radius");
+  v.Field("covisibility_stride", covisibility_stride, "", "co-visibility candidates: every k-th key scan");
+  v.Field("covisibility_tolerance_m", covisibility_tolerance_m, "m", "range difference within which a sample counts as seen by an earlier scan");
+  v.Field("covisible_fraction_min", covisible_fraction_min, "", "fewest of scan i's samples an earlier pivot scan must have seen");
+  v.Field("reference_scans_max", reference_scans_max, "", "co-visibility reference: scans of the pivot's pass at most");
+  v.Field("reference_path_m_max", reference_path_m_max, "m", "co-visibility reference: scans within this path length of the pivot");
+  v.Field("reference_gain_min", reference_gain_min, "", "co-visibility reference: newly covered samples for a scan to join");
   v.Field("edges_per_scan_max", edges_per_scan_max, "", "cross-pass edges per matched scan at most");
   v.Field("candidates_per_scan_max", candidates_per_scan_max, "", "cross-pass matches tried per scan at most");
   v.Field("inlier_fraction_min", inlier_fraction_min, "", "fewest fitting points of an accepted match");

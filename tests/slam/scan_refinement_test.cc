@@ -24,6 +24,7 @@ namespace {
 
 using adit::testing::AddBox;
 using adit::testing::CastScan;
+using adit::testing::OutAndBackCorridor;
 using adit::testing::RingWorld;
 using adit::testing::World;
 
@@ -77,8 +78,7 @@ struct Scans {
   std::vector<RefinementScan> refs;
 };
 
-Scans CastAll(const std::vector<Pose2>& path) {
-  const World world = RingWorld();
+Scans CastAll(const std::vector<Pose2>& path, const World& world = RingWorld()) {
   Scans s;
   s.lasers.reserve(path.size());
   for (std::size_t i = 0; i < path.size(); ++i) {
@@ -151,6 +151,70 @@ TEST_CASE("scan_refinement: cross-pass edges remove an in-map heading bend betwe
   // One pose per scan at its own stamp.
   REQUIRE(refined.trajectory.size() == estimate.size());
   for (std::size_t i = 0; i < estimate.size(); ++i) CHECK(refined.trajectory[i].time_us == estimate[i].time_us);
+}
+
+// (helper-40) Out along the corridor of OutAndBackCorridor() to x = 22 m, a turn on the spot,
+// and back to x = 0: the second pass sees every place looking the other way. `back_start` is
+// the first scan of the way back.
+std::vector<Pose2> OutAndBackPath(std::size_t* back_start) {
+  std::vector<Pose2> path{{0.0, 0.0, 0.0}};
+  for (int i = 0; i < 220; ++i) path.push_back(path.back() * Pose2{0.1, 0.0, 0.0});
+  for (int i = 0; i < 16; ++i) path.push_back(path.back() * Pose2{0.0, 0.0, adit::testing::kPi / 16.0});
+  *back_start = path.size();
+  for (int i = 0; i < 220; ++i) path.push_back(path.back() * Pose2{0.1, 0.0, 0.0});
+  return path;
+}
+
+// Mean translation error of the relative pose between each 5th scan i of the way back and the
+// scan of the way out nearest to it (truth), over the stretch where both passes are more than
+// 5 m of path from the turn (where they are other passes for the refinement).
+double OutAndBackError(const std::vector<StampedPose>& estimate, const std::vector<Pose2>& path, std::size_t back_start) {
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t i = back_start + 60; i < path.size(); i += 5) {
+    std::size_t j = 0;
+    for (std::size_t k = 1; k < back_start; ++k) {
+      if (std::abs(path[k].x_m - path[i].x_m) < std::abs(path[j].x_m - path[i].x_m)) j = k;
+    }
+    const Pose2 e = Between(Between(estimate[j].T_map_base, estimate[i].T_map_base), Between(path[j], path[i]));
+    sum += std::hypot(e.x_m, e.y_m);
+    ++count;
+  }
+  return sum / count;
+}
+
+TEST_CASE("scan_refinement: an out-and-back corridor: co-visible references link the passes looking opposite ways") {
+  std::size_t back_start = 0;
+  const std::vector<Pose2> path = OutAndBackPath(&back_start);
+  const Scans scans = CastAll(path, OutAndBackCorridor());
+  // The bend of the first test: +0.0005 rad a step on the way out, -0.0005 on the way back.
+  const std::vector<StampedPose> estimate = BentEstimate(path, back_start, 0.0005);
+  const double before_m = OutAndBackError(estimate, path, back_start);
+  // Step 3a (the reference: the nearest earlier key scan's stack of 5 scans, which looked
+  // the other way) accepts almost nothing.
+  ScanRefinementParams nearby;
+  nearby.covisibility_mode = 0;
+  const ScanRefinementResult old_way = RefineScans(estimate, scans.refs, nearby);
+  // Step 3b (the default): the earlier pass's key scan that saw most of what scan i sees.
+  const ScanRefinementResult refined = RefineScans(estimate, scans.refs, ScanRefinementParams{});
+  const double after_m = OutAndBackError(refined.trajectory, path, back_start);
+  INFO("nearby: " << old_way.stats.candidates << " matched, " << old_way.stats.cross_edges << " edges; co-visible: "
+                  << refined.stats.candidates << " matched, " << refined.stats.cross_edges << " edges ("
+                  << refined.stats.cross_accepted << " kept); between passes " << before_m << " m -> " << after_m << " m");
+  CHECK(old_way.stats.candidates > 30);  // it tried (measured 39)...
+  CHECK(old_way.stats.cross_edges <= 1);  // ...and accepted 1
+  CHECK(refined.stats.applied);
+  CHECK(refined.stats.cross_edges > 30);  // measured 38
+  CHECK(before_m > 0.025);                // the fault is there (measured 0.0277 m)
+  // A small gain only (measured 0.0248 m, -10 %): the matches fix the heading and the lateral
+  // offset but are unsure along the corridor (the wedges are all it has there), and many are
+  // flagged degenerate. With twice the bend (0.001 rad a step) the refinement made it worse,
+  // 0.0554 -> 0.0610 m, with 25 edges: docs/notes-slam-accuracy.md, session 12.
+  CHECK(after_m < 0.95 * before_m);
+  const double short_before = ShortError(estimate, path);
+  const double short_after = ShortError(refined.trajectory, path);
+  INFO("short: " << short_before << " m -> " << short_after << " m");
+  CHECK(short_after < short_before + 0.003);
 }
 
 TEST_CASE("scan_refinement: two runs give the same bytes") {

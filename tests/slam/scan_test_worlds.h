@@ -106,3 +106,28 @@ inline PointCloud2 CastCloud(const World& world, const Pose2& T_world_sensor) {
 
 }  // namespace testing
 }  // namespace adit
+
+namespace adit {
+namespace testing {
+
+// (helper-40) A closed corridor along x, 34 m x 3 m (x -2..32, y -1.5..1.5), with wedges on
+// both walls at irregular places (1.2 m along the wall, 0.3 m deep: faces 27 degrees off the
+// wall). A 180-degree laser looking +x sees only the faces of boxes that face -x and one
+// looking -x only those facing +x, so square boxes would give two passes the opposite ways
+// nothing in common along the axis; the wedges' faces are seen from both ways
+// (scan_refinement_test's out-and-back run).
+inline void AddWedge(double x0, double wall_y, double depth, World* world) {
+  world->push_back({{x0, wall_y}, {x0 + 0.6, wall_y + depth}});
+  world->push_back({{x0 + 0.6, wall_y + depth}, {x0 + 1.2, wall_y}});
+}
+
+inline World OutAndBackCorridor() {
+  World world;
+  AddBox(-2.0, -1.5, 32.0, 1.5, &world);
+  for (double x : {3.0, 9.5, 14.0, 21.0, 27.0}) AddWedge(x, -1.5, 0.3, &world);
+  for (double x : {5.5, 12.0, 17.5, 24.0}) AddWedge(x, 1.5, -0.3, &world);
+  return world;
+}
+
+}  // namespace testing
+}  // namespace adit
