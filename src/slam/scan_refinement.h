@@ -21,15 +21,26 @@
 //      (without, bruceton's ATE went 0.344 -> 0.424 m: the loose chain bends far from the
 //      edges).
 //   3. Cross-pass edges: every match_every-th key scan i is matched against key scans j < i
-//      of earlier passes (path length between them >= pass_path_m_min) within
-//      pair_distance_m_max and pair_yaw_rad_max, ranked by distance plus
-//      pair_yaw_weight_m_per_rad times the heading difference: the reference is j's stack j-n..j+n placed
-//      with the current estimate, the guess the current relative pose, ICP without a
-//      correlative search. Accepted when converged, the inlier fraction is at least
+//      of earlier passes (path length between them >= pass_path_m_min), chosen by
+//      3a (covisibility_mode 0; session 11): within pair_distance_m_max and
+//      pair_yaw_rad_max, ranked by distance plus pair_yaw_weight_m_per_rad times the
+//      heading difference, the reference j's stack j-n..j+n; or
+//      3b (covisibility_mode 1, the default; session 12): among the earlier passes' key scans
+//      within covisibility_radius_m (every covisibility_stride-th), those that saw the most
+//      of 64 of scan i's points (a point is seen by m when m's range profile at its bearing
+//      is within covisibility_tolerance_m of its range), at least covisible_fraction_min, at
+//      any heading: a pass the other way saw i's walls from metres ahead. The reference is
+//      that scan j, grown greedily by scans of its pass that see more of the samples (up to
+//      reference_scans_max; 1 by default: a reference of several scans of the other pass
+//      placed by the estimate carries its drift into the edge). Mode 2: 3b only where 3a
+//      gave no edge.
+//      Then, placed with the current estimate, the guess the current relative pose, ICP
+//      without a correlative search. Accepted when converged, the inlier fraction is at least
 //      inlier_fraction_min and the correction at most correction_m_max / correction_rad_max;
 //      its information is the matcher's (degenerate directions stay weak) times
 //      information_scale. At most edges_per_scan_max edges per scan, to distinct passes
-//      (candidates of one pass: within pass_path_m_min of path from an already linked one).
+//      (candidates of one pass: within pass_path_m_min of path from an already tried one;
+//      at most candidates_per_scan_max tried).
 //   4. Optimise with slam/robust_optimizer.h (DCS on the cross-pass edges and the priors; the
 //      sequential edges are its odometry edges, |to - from| == 1), the origin (or, without
 //      priors, key scan 0) held fixed. `rounds` > 1 repeats 3-4 from the refined estimate.
@@ -79,12 +90,15 @@ struct ScanRefinementParams {
   // Step 3b: candidates and references by co-visibility: earlier-pass key scans within
   // covisibility_radius_m that saw the surfaces scan i sees, at any heading. Mode 0: off
   // (step 3a only); 1: instead of step 3a; 2: after step 3a's, when those gave no edge.
+  // Mode 1, 4 m, the pivot alone, stride 2: Intel 0.0315 -> 0.0298 m, fr079 0.0694 -> 0.0681,
+  // mit-csail 0.0364 -> 0.0369 (docs/notes-slam-accuracy.md, session 12); mode 2: Intel 0.0306;
+  // radius 6 / 8 m: 0.0299.
   std::int64_t covisibility_mode = 1;
   double covisibility_radius_m = 4.0;
-  std::int64_t covisibility_stride = 2;   // every k-th key scan is a co-visibility candidate
+  std::int64_t covisibility_stride = 2;   // every k-th key scan is a candidate (1: Intel 0.0298, the same)
   double covisibility_tolerance_m = 0.3;  // a sample is seen when m's range at its bearing is this close
   double covisible_fraction_min = 0.3;    // pivot j: at least this fraction of i's 64 samples seen
-  std::int64_t reference_scans_max = 1;   // scans of j's pass in the reference at most
+  std::int64_t reference_scans_max = 1;   // scans of j's pass in the reference at most (5: Intel 0.0324)
   double reference_path_m_max = 10.0;     // ...within this path length of j
   std::int64_t reference_gain_min = 3;    // a scan joins the reference when it covers this many more samples
   std::int64_t edges_per_scan_max = 2;    // cross-pass edges per matched scan

@@ -139,9 +139,9 @@ TEST_CASE("scan_refinement: cross-pass edges remove an in-map heading bend betwe
   INFO("between passes: " << before_m << " m -> " << after_m << " m; cross edges " << refined.stats.cross_edges
                           << ", kept " << refined.stats.cross_accepted);
   CHECK(refined.stats.applied);
-  CHECK(refined.stats.cross_edges > 100);  // measured 136
+  CHECK(refined.stats.cross_edges > 100);  // measured 134 (136 with covisibility_mode 0)
   CHECK(before_m > 0.03);  // the fault is there (measured 0.038 m)
-  CHECK(after_m < 0.01);   // and the refinement takes most of it out (measured 0.0044 m)
+  CHECK(after_m < 0.01);   // and the refinement takes most of it out (measured 0.0087 m; 0.0044 with covisibility_mode 0)
   CHECK(after_m < 0.5 * before_m);
   // The short relations: no worse than the input's by more than a few millimetres.
   const double short_before = ShortError(estimate, path);
