@@ -276,6 +276,13 @@ void AddCrossEdges(const std::vector<Pose2>& pose, const std::vector<double>& pa
         }
         Matrix3 information = params.information_scale * match.information;
         information = 0.5 * (information + information.transpose()).eval();
+        // Step 3c: a match against a scan looking the other way is weak along the heading.
+        if (params.opposite_along_scale != 1.0 &&
+            std::abs(WrapAngle(pose[i].yaw_rad - pose[j].yaw_rad)) > params.opposite_yaw_rad_min) {
+          const double r = std::sqrt(params.opposite_along_scale);
+          information.row(0) *= r;
+          information.col(0) *= r;
+        }
         graph->edges.push_back({base + static_cast<std::int64_t>(j), base + static_cast<std::int64_t>(i), ToGraph(match.T_ref_scan), information});
         records->push_back({key_time_us[j], key_time_us[i], std::hypot(correction.x_m, correction.y_m),
                             std::abs(correction.yaw_rad), match.inlier_fraction, match.degenerate});
@@ -324,6 +331,9 @@ bool ScanRefinementParams::IsValid(std::string* why) const {
   if (!(covisibility_tolerance_m > 0.0)) return fail("scan_refinement.covisibility_tolerance_m must be > 0");
   if (!(covisible_fraction_min >= 0.0 && covisible_fraction_min <= 1.0)) return fail("scan_refinement.covisible_fraction_min must be in [0, 1]");
   if (reference_scans_max < 1 || reference_scans_max > 50) return fail("scan_refinement.reference_scans_max must be in 1..50");
+  if (!(opposite_along_scale > 0.0 && opposite_along_scale <= 1.0) || !(opposite_yaw_rad_min >= 0.0)) {
+    return fail("scan_refinement.opposite_along_scale must be in (0, 1], opposite_yaw_rad_min >= 0");
+  }
   if (covisibility_stride < 1) return fail("scan_refinement.covisibility_stride must be >= 1");
   if (!(reference_path_m_max >= 0.0)) return fail("scan_refinement.reference_path_m_max must be >= 0");
   if (reference_gain_min < 1 || reference_gain_min > kCovisibilitySamples) return fail("scan_refinement.reference_gain_min must be in 1..64");

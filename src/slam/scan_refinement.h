@@ -107,6 +107,10 @@ struct ScanRefinementParams {
   double correction_m_max = 0.2;          // the estimate is already good to ~5 cm
   double correction_rad_max = 0.05;
   double information_scale = 1.0;         // multiple of the matcher's information
+  // Step 3c: an edge between scans more than opposite_yaw_rad_min apart in heading gets this
+  // multiple of its information along scan i's heading (1: off).
+  double opposite_along_scale = 1.0;
+  double opposite_yaw_rad_min = 2.0;
   std::int64_t rounds = 1;                // steps 3-4 again from the refined estimate
   bool robust = true;                     // step 4 with DCS, else plain LM
   ScanMatchParams matcher;                // correlative search off (see the constructor)
@@ -198,6 +202,8 @@ void ScanRefinementParams::VisitFields(V& v) {
   v.Field("correction_m_max", correction_m_max, "m", "largest translation correction of an accepted match");
   v.Field("correction_rad_max", correction_rad_max, "rad", "largest heading correction of an accepted match");
   v.Field("information_scale", information_scale, "", "multiple of the matcher's information on a cross-pass edge");
+  v.Field("opposite_along_scale", opposite_along_scale, "", "information along the heading of an edge between opposite headings, multiple");
+  v.Field("opposite_yaw_rad_min", opposite_yaw_rad_min, "rad", "heading difference above which opposite_along_scale applies");
   v.Field("rounds", rounds, "", "rounds of matching and optimisation (each from the last's estimate)");
   v.Field("robust", robust, "", "optimise with DCS on the cross-pass edges");
   v.Group("matcher", matcher, "cross-pass scan matcher (slam/scan_matcher.h)");
