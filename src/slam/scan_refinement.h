@@ -41,6 +41,8 @@
 //      information_scale. At most edges_per_scan_max edges per scan, to distinct passes
 //      (candidates of one pass: within pass_path_m_min of path from an already tried one;
 //      at most candidates_per_scan_max tried).
+//      3c (off by default): an edge between headings more than opposite_yaw_rad_min apart
+//      gets opposite_along_scale times its information along scan i's heading.
 //   4. Optimise with slam/robust_optimizer.h (DCS on the cross-pass edges and the priors; the
 //      sequential edges are its odometry edges, |to - from| == 1), the origin (or, without
 //      priors, key scan 0) held fixed. `rounds` > 1 repeats 3-4 from the refined estimate.
