@@ -21,15 +21,28 @@
 //      (without, bruceton's ATE went 0.344 -> 0.424 m: the loose chain bends far from the
 //      edges).
 //   3. Cross-pass edges: every match_every-th key scan i is matched against key scans j < i
-//      of earlier passes (path length between them >= pass_path_m_min) within
-//      pair_distance_m_max and pair_yaw_rad_max, ranked by distance plus
-//      pair_yaw_weight_m_per_rad times the heading difference: the reference is j's stack j-n..j+n placed
-//      with the current estimate, the guess the current relative pose, ICP without a
-//      correlative search. Accepted when converged, the inlier fraction is at least
+//      of earlier passes (path length between them >= pass_path_m_min), chosen by
+//      3a (covisibility_mode 0; session 11): within pair_distance_m_max and
+//      pair_yaw_rad_max, ranked by distance plus pair_yaw_weight_m_per_rad times the
+//      heading difference, the reference j's stack j-n..j+n; or
+//      3b (covisibility_mode 1, the default; session 12): among the earlier passes' key scans
+//      within covisibility_radius_m (every covisibility_stride-th), those that saw the most
+//      of 64 of scan i's points (a point is seen by m when m's range profile at its bearing
+//      is within covisibility_tolerance_m of its range), at least covisible_fraction_min, at
+//      any heading: a pass the other way saw i's walls from metres ahead. The reference is
+//      that scan j, grown greedily by scans of its pass that see more of the samples (up to
+//      reference_scans_max; 1 by default: a reference of several scans of the other pass
+//      placed by the estimate carries its drift into the edge). Mode 2: 3b only where 3a
+//      gave no edge.
+//      Then, placed with the current estimate, the guess the current relative pose, ICP
+//      without a correlative search. Accepted when converged, the inlier fraction is at least
 //      inlier_fraction_min and the correction at most correction_m_max / correction_rad_max;
 //      its information is the matcher's (degenerate directions stay weak) times
 //      information_scale. At most edges_per_scan_max edges per scan, to distinct passes
-//      (candidates of one pass: within pass_path_m_min of path from an already linked one).
+//      (candidates of one pass: within pass_path_m_min of path from an already tried one;
+//      at most candidates_per_scan_max tried).
+//      3c (off by default): an edge between headings more than opposite_yaw_rad_min apart
+//      gets opposite_along_scale times its information along scan i's heading.
 //   4. Optimise with slam/robust_optimizer.h (DCS on the cross-pass edges and the priors; the
 //      sequential edges are its odometry edges, |to - from| == 1), the origin (or, without
 //      priors, key scan 0) held fixed. `rounds` > 1 repeats 3-4 from the refined estimate.
@@ -76,12 +89,30 @@ struct ScanRefinementParams {
   double pair_yaw_rad_max = 3.15;
   double pair_yaw_weight_m_per_rad = 1.0; // candidates ranked by distance + this x heading difference
   std::int64_t reference_neighbors = 2;   // j-n..j+n in the reference stack
+  // Step 3b: candidates and references by co-visibility: earlier-pass key scans within
+  // covisibility_radius_m that saw the surfaces scan i sees, at any heading. Mode 0: off
+  // (step 3a only); 1: instead of step 3a; 2: after step 3a's, when those gave no edge.
+  // Mode 1, 4 m, the pivot alone, stride 2: Intel 0.0315 -> 0.0298 m, fr079 0.0694 -> 0.0681,
+  // mit-csail 0.0364 -> 0.0369 (docs/notes-slam-accuracy.md, session 12); mode 2: Intel 0.0306;
+  // radius 6 / 8 m: 0.0299.
+  std::int64_t covisibility_mode = 1;
+  double covisibility_radius_m = 4.0;
+  std::int64_t covisibility_stride = 2;   // every k-th key scan is a candidate (1: Intel 0.0298, the same)
+  double covisibility_tolerance_m = 0.3;  // a sample is seen when m's range at its bearing is this close
+  double covisible_fraction_min = 0.3;    // pivot j: at least this fraction of i's 64 samples seen
+  std::int64_t reference_scans_max = 1;   // scans of j's pass in the reference at most (5: Intel 0.0324)
+  double reference_path_m_max = 10.0;     // ...within this path length of j
+  std::int64_t reference_gain_min = 3;    // a scan joins the reference when it covers this many more samples
   std::int64_t edges_per_scan_max = 2;    // cross-pass edges per matched scan
   std::int64_t candidates_per_scan_max = 4;  // matches tried per scan at most
   double inlier_fraction_min = 0.55;     // a crossing at a large heading difference overlaps less
   double correction_m_max = 0.2;          // the estimate is already good to ~5 cm
   double correction_rad_max = 0.05;
   double information_scale = 1.0;         // multiple of the matcher's information
+  // Step 3c: an edge between scans more than opposite_yaw_rad_min apart in heading gets this
+  // multiple of its information along scan i's heading (1: off).
+  double opposite_along_scale = 1.0;
+  double opposite_yaw_rad_min = 2.0;
   std::int64_t rounds = 1;                // steps 3-4 again from the refined estimate
   bool robust = true;                     // step 4 with DCS, else plain LM
   ScanMatchParams matcher;                // correlative search off (see the constructor)
@@ -159,12 +190,22 @@ void ScanRefinementParams::VisitFields(V& v) {
   v.Field("pair_yaw_rad_max", pair_yaw_rad_max, "rad", "largest heading difference of a candidate");
   v.Field("pair_yaw_weight_m_per_rad", pair_yaw_weight_m_per_rad, "m/rad", "rank of a candidate: distance plus this times the heading difference");
   v.Field("reference_neighbors", reference_neighbors, "", "key scans either side of j in the reference stack");
+  v.Field("covisibility_mode", covisibility_mode, "", "co-visibility candidates: 0 off, 1 instead of distance and heading, 2 when those gave no edge");
+  v.Field("covisibility_radius_m", covisibility_radius_m, "m", "co-visibility candidates: earlier-pass key scans within this radius");
+  v.Field("covisibility_stride", covisibility_stride, "", "co-visibility candidates: every k-th key scan");
+  v.Field("covisibility_tolerance_m", covisibility_tolerance_m, "m", "range difference within which a sample counts as seen by an earlier scan");
+  v.Field("covisible_fraction_min", covisible_fraction_min, "", "fewest of scan i's samples an earlier pivot scan must have seen");
+  v.Field("reference_scans_max", reference_scans_max, "", "co-visibility reference: scans of the pivot's pass at most");
+  v.Field("reference_path_m_max", reference_path_m_max, "m", "co-visibility reference: scans within this path length of the pivot");
+  v.Field("reference_gain_min", reference_gain_min, "", "co-visibility reference: newly covered samples for a scan to join");
   v.Field("edges_per_scan_max", edges_per_scan_max, "", "cross-pass edges per matched scan at most");
   v.Field("candidates_per_scan_max", candidates_per_scan_max, "", "cross-pass matches tried per scan at most");
   v.Field("inlier_fraction_min", inlier_fraction_min, "", "fewest fitting points of an accepted match");
   v.Field("correction_m_max", correction_m_max, "m", "largest translation correction of an accepted match");
   v.Field("correction_rad_max", correction_rad_max, "rad", "largest heading correction of an accepted match");
   v.Field("information_scale", information_scale, "", "multiple of the matcher's information on a cross-pass edge");
+  v.Field("opposite_along_scale", opposite_along_scale, "", "information along the heading of an edge between opposite headings, multiple");
+  v.Field("opposite_yaw_rad_min", opposite_yaw_rad_min, "rad", "heading difference above which opposite_along_scale applies");
   v.Field("rounds", rounds, "", "rounds of matching and optimisation (each from the last's estimate)");
   v.Field("robust", robust, "", "optimise with DCS on the cross-pass edges");
   v.Group("matcher", matcher, "cross-pass scan matcher (slam/scan_matcher.h)");
