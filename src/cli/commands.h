@@ -52,6 +52,7 @@ struct MapArgs {
   std::string params_path;       // adit map's params YAML (cli/params_file.h; empty: defaults)
   bool refine_scans = false;     // force the scan-level refinement on (slam/scan_refinement.h)
   bool no_refine_scans = false;  // switch it off (it is on by default)
+  std::string laser_mount;       // "X,Y,YAW" (m, m, rad): the horizontal laser's mount, replacing the log's
   std::vector<std::string> refine_params;  // NAME=VALUE overrides of ScanRefinementParams
 };
 int RunMap(const MapArgs& args);

@@ -69,6 +69,7 @@ int main(int argc, char** argv) {
   map->add_option("--params", map_args.params_path, "YAML params file: the core's tree (its slam section is used) plus scan_refinement (adit params print --map)")->check(CLI::ExistingFile);
   CLI::Option* refine_on = map->add_flag("--refine-scans", map_args.refine_scans, "run the scan-level refinement even if the params file switches it off (it is on by default)");
   CLI::Option* refine_param = map->add_option("--refine-param", map_args.refine_params, "NAME=VALUE: a scan refinement parameter (e.g. match_every=3, matcher.iterations_max=20); implies --refine-scans");
+  map->add_option("--laser-mount", map_args.laser_mount, "X,Y,YAW: the horizontal laser's pose on the base (m, m, rad), replacing the log's (for logs with a wrong tf)");
   map->add_flag("--no-refine-scans", map_args.no_refine_scans, "skip the scan-level refinement: Slam2d's own trajectory (the core's)")->excludes(refine_on)->excludes(refine_param);
 
   CLI::App* eval = app.add_subcommand("eval", "evaluate trajectories");

@@ -1,5 +1,5 @@
 // `adit map LOG --out DIR [--no-odometry] [--odometry-only] [--no-loop-closure] [--params FILE]
-//  [--no-refine-scans] [--refine-param NAME=VALUE]...`: offline 2-D SLAM (slam/slam2d.h) over a frame
+//  [--no-refine-scans] [--refine-param NAME=VALUE]... [--laser-mount X,Y,YAW]`: offline 2-D SLAM (slam/slam2d.h) over a frame
 // log, a ROS 1 bag (.bag) or a CARMEN log. Slam2d's trajectory is then refined by a scan-level pose
 // graph (slam/scan_refinement.h; on unless --no-refine-scans or the params file's
 // scan_refinement.enabled: false), and the trajectory, grid and 3-D products use the refined poses
@@ -32,6 +32,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -363,6 +364,25 @@ int Fail(const std::string& message, int code) {
   return code;
 }
 
+// `--laser-mount X,Y,YAW`: three finite numbers; z, roll and pitch stay the log's. For logs
+// whose recorded mount is wrong (docs/results.md, session 12: fr079's tf says 0.04 m forward;
+// its odometry against its laser-only motion in turns says 0.00).
+Status ParseMount2d(const std::string& text, MountPose* mount) {
+  double v[3];
+  const char* p = text.c_str();
+  for (int i = 0; i < 3; ++i) {
+    char* end = nullptr;
+    v[i] = std::strtod(p, &end);
+    const char want = i < 2 ? ',' : '\0';
+    if (end == p || *end != want || !std::isfinite(v[i])) return Error{"--laser-mount " + text + ": expected X,Y,YAW (m, m, rad)"};
+    p = end + (i < 2 ? 1 : 0);
+  }
+  mount->x_m = v[0];
+  mount->y_m = v[1];
+  mount->yaw_rad = v[2];
+  return std::nullopt;
+}
+
 // `--refine-param NAME=VALUE` (NAME dotted through groups, as `adit params print` shows).
 Status SetParam(ParamGroup* group, const std::string& assignment) {
   const std::size_t eq = assignment.find('=');
@@ -468,11 +488,25 @@ int RunMap(const MapArgs& args) {
     if (Status s = SetParam(&refine_tree, a)) return Fail(s->message, 1);
   }
   if (std::string why; !refine.IsValid(&why)) return Fail(why, 1);
+  // And a bad --laser-mount.
+  std::optional<MountPose> laser_mount;
+  if (!args.laser_mount.empty()) {
+    laser_mount.emplace();
+    if (Status s = ParseMount2d(args.laser_mount, &*laser_mount)) return Fail(s->message, 1);
+  }
   Outcome<LoadedLog> log = LoadLog(args.log);
   if (!log.ok()) return Fail(log.error().message, 1);
   const int laser_id = FirstSensor(log.value().sensors, SensorKind::kLaserHorizontal);
   const int odom_id = FirstSensor(log.value().sensors, SensorKind::kOdometry);
   if (laser_id < 0) return Fail(args.log + ": no horizontal laser in the sensor table", 1);
+  if (laser_mount) {
+    for (SensorInfo& sensor : log.value().sensors.sensors) {
+      if (sensor.id != laser_id) continue;
+      sensor.T_base_sensor.x_m = laser_mount->x_m;
+      sensor.T_base_sensor.y_m = laser_mount->y_m;
+      sensor.T_base_sensor.yaw_rad = laser_mount->yaw_rad;
+    }
+  }
   if (::mkdir(args.out_dir.c_str(), 0755) != 0 && errno != EEXIST) {
     return Fail(args.out_dir + ": cannot create: " + std::strerror(errno), 2);
   }

@@ -133,6 +133,18 @@ contains "map names the file, line and refinement key" "$work/out" "badref.yaml:
 "$adit" map "$fr079" --out "$work/map_both" --refine-scans --no-refine-scans > /dev/null 2>&1
 [ $? -ne 0 ] && [ ! -e "$work/map_both" ] && echo "ok   map --refine-scans --no-refine-scans is refused" ||
   { echo "FAIL map accepted --refine-scans with --no-refine-scans"; failures=$((failures + 1)); }
+# --laser-mount replaces the log's laser mount (fr079's tf: 0.04 m forward): another trajectory;
+# a malformed one fails before the log is read and makes no output folder.
+"$adit" map "$fr079" --out "$work/map_mount" --no-grid --quiet --laser-mount 0,0,0 > /dev/null 2>&1
+expect "map --laser-mount 0,0,0" 0 $?
+! cmp -s "$work/map_mount/trajectory.tum" "$work/map_refined/trajectory.tum" &&
+  echo "ok   map --laser-mount changes the trajectory" ||
+  { echo "FAIL map --laser-mount changed nothing"; failures=$((failures + 1)); }
+"$adit" map "$fr079" --out "$work/map_badmount" --laser-mount 0.1,0 > "$work/out" 2>&1
+expect "map with a bad --laser-mount" 1 $?
+contains "map names the bad --laser-mount" "$work/out" "--laser-mount 0.1,0: expected X,Y,YAW (m, m, rad)"
+[ ! -e "$work/map_badmount" ] && echo "ok   map with a bad --laser-mount creates no output folder" ||
+  { echo "FAIL map with a bad --laser-mount created its output folder"; failures=$((failures + 1)); }
 "$adit" params print --map > "$work/mapparams.yaml"
 expect "params print --map" 0 $?
 contains "params print --map shows the refinement group" "$work/mapparams.yaml" "scan_refinement:  # adit map only"
