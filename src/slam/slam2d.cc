@@ -1,6 +1,5 @@
 #include "slam/slam2d.h"
 
-
 #include <algorithm>
 #include <cmath>
 #include <utility>
@@ -47,8 +46,9 @@ bool Slam2dParams::IsValid(std::string* why) const {
   if (!(relocalize_yaw_rad >= 0.0 && relocalize_yaw_rad <= 3.1416) || !(relocalize_xy_m > 0.0)) {
     return fail("slam2d.relocalize_yaw_rad must be in [0, pi] and relocalize_xy_m > 0");
   }
-  if (!(relocalize_xy_mps >= 0.0) || !(relocalize_xy_max_m >= relocalize_xy_m)) {
-    return fail("slam2d.relocalize_xy_mps must be >= 0 and relocalize_xy_max_m >= relocalize_xy_m");
+  if (!(scan_to_scan_inliers_min >= 0.0 && scan_to_scan_inliers_min <= 1.0) || !(scan_to_scan_inlier_distance_m >= 0.0) ||
+      scan_to_scan_streak_min < 1) {
+    return fail("slam2d.scan_to_scan_inliers_min must be in [0, 1], scan_to_scan_inlier_distance_m >= 0, scan_to_scan_streak_min >= 1");
   }
   if (!(local_map_distance_m > 0.0)) return fail("slam2d.local_map_distance_m must be > 0");
   if (local_map_key_scans_max < 1) return fail("slam2d.local_map_key_scans_max must be >= 1");
@@ -222,10 +222,9 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
   ++stats_.scans;
   Pose2 T_front_base;
   const bool guess_from_odometry = GuessFromOdometry();
-  bool scan_chained = false;  // no odometry: a failed match placed by the previous scan (scan_to_scan_fallback)
+  bool chained = false;  // no odometry: a failed match placed by the previous scan instead (scan_to_scan_*)
   if (!T_front_previous_) {
     T_front_base = Pose2{};  // the first scan defines the map frame
-    last_matched_us_ = time_us;
   } else {
     const Pose2 increment_guess = GuessIncrement(time_us);
     const Pose2 T_front_guess = *T_front_previous_ * increment_guess;
@@ -236,36 +235,21 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
                                                                          : Matrix3::Zero().eval();
     ScanMatchResult match =
         MatchScansWithPrior(*reference_model_, cloud_base, Between(T_front_key, T_front_guess), prior, params_.matcher);
-    double relocalize_grown_m = 0.0;
     if ((!match.ok() || match.inlier_fraction < params_.matcher.poor_fit_inlier_fraction) && !guess_from_odometry &&
         params_.relocalize_yaw_rad > 0.0) {
       // Without odometry, a failed or poor match: the guess repeated a motion that changed
       // (Intel: a glitch scan 30-45 degrees off, then back). Search again around the newest
       // key scan, wide in yaw, ICP from the best pose of that window; the better fit wins.
-      // During a failure streak the window grows with the time spent failing, and a second
-      // search is centred on the guess.
-      const double failing_s = 1e-6 * static_cast<double>(scans_.back().time_us - last_matched_us_);
-      const double window_xy_m =
-          std::min(params_.relocalize_xy_m + params_.relocalize_xy_mps * failing_s, params_.relocalize_xy_max_m);
-      relocalize_grown_m = window_xy_m - params_.relocalize_xy_m;
       ScanMatchParams wide = params_.matcher;
       wide.correlative_always = true;
       wide.correlative.window_yaw_rad = params_.relocalize_yaw_rad;
-      wide.correlative.window_xy_m = window_xy_m;
-      // Exact (the same answer as scoring every offset), only faster on a grown window.
-      if (window_xy_m > params_.relocalize_xy_m) wide.correlative.branch_and_bound = true;
-      std::vector<Pose2> centres{Pose2{}};
-      if (params_.relocalize_around_guess && failing_s > 0.0) centres.push_back(Between(T_front_key, T_front_guess));
-      bool relocalized = false;
-      for (const Pose2& centre : centres) {
-        ScanMatchResult retry = MatchScansWithPrior(*reference_model_, cloud_base, centre, Matrix3::Zero(), wide);
-        ++stats_.relocalizations;
-        if (retry.ok() && !retry.degenerate && (!match.ok() || retry.inlier_fraction > match.inlier_fraction)) {
-          match = std::move(retry);
-          relocalized = true;
-        }
+      wide.correlative.window_xy_m = params_.relocalize_xy_m;
+      ScanMatchResult retry = MatchScansWithPrior(*reference_model_, cloud_base, Pose2{}, Matrix3::Zero(), wide);
+      ++stats_.relocalizations;
+      if (retry.ok() && !retry.degenerate && (!match.ok() || retry.inlier_fraction > match.inlier_fraction)) {
+        match = std::move(retry);
+        ++stats_.relocalized;
       }
-      stats_.relocalized += relocalized ? 1 : 0;
     }
     if (params_.odometry_calibration && GuessFromOdometry()) {
       Calibrate(increment_guess, Between(*T_front_previous_, T_front_key * match.T_ref_scan_alone), match);
@@ -274,25 +258,25 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
     if (match.ok() && !guess_from_odometry && params_.poor_jump_m > 0.0 &&
         match.inlier_fraction < params_.matcher.poor_fit_inlier_fraction) {
       const Pose2 departure = Between(T_front_guess, T_front_key * match.T_ref_scan);
-      poor_jump = std::hypot(departure.x_m, departure.y_m) >
-                  params_.poor_jump_m + (params_.poor_jump_grows ? relocalize_grown_m : 0.0);
+      poor_jump = std::hypot(departure.x_m, departure.y_m) > params_.poor_jump_m;
     }
     if (match.ok() && !poor_jump) {
       T_front_base = T_front_key * match.T_ref_scan;
       update.matched = true;
-      last_matched_us_ = time_us;
       failed_streak_ = 0;
       update.degenerate = match.degenerate;
       ++stats_.matched;
       stats_.degenerate += match.degenerate ? 1 : 0;
     } else {
       T_front_base = T_front_guess;
-      bool chained = false;
+      update.odometry_fallback = true;
+      ++stats_.fallbacks;
+      ++failed_streak_;
       if (!guess_from_odometry && params_.scan_to_scan_fallback && !cloud_previous_.empty() &&
-          failed_streak_ + 1 >= params_.scan_to_scan_streak_min) {
-        // Without odometry, a scan that fits the reference nowhere (a door, a new room, a turn
-        // the reference cannot see) is matched against the previous scan alone: laser
-        // odometry, not the constant-velocity guess, carries the pose through the streak.
+          failed_streak_ >= params_.scan_to_scan_streak_min) {
+        // Without odometry, deep in a failure streak (a turn through a doorway, clutter: the
+        // reference left behind fits nowhere) the scan is matched against the previous scan
+        // alone, so laser odometry, not the frozen constant-velocity guess, carries the pose.
         ScanMatchParams chain = params_.matcher;
         chain.correlative_always = true;
         chain.correlative.window_yaw_rad = std::max(params_.relocalize_yaw_rad, chain.correlative.window_yaw_rad);
@@ -301,19 +285,16 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
         const ScanMatchResult step = MatchScans(cloud_previous_, cloud_base, increment_guess, chain);
         // Not faster than the guess's own bound: CARMEN logs hold scans stamped 1 ms apart
         // (Intel), whose step no robot makes.
-        const double step_max_m = params_.guess_speed_mps_max * 1e-6 * static_cast<double>(time_us - scans_.back().time_us);
-        const bool step_plausible = params_.guess_speed_mps_max <= 0.0 || std::hypot(step.T_ref_scan.x_m, step.T_ref_scan.y_m) <= step_max_m;
-        if (step.ok() && step_plausible && step.inlier_fraction >= params_.scan_to_scan_inliers_min &&
-            (!step.degenerate || !params_.scan_to_scan_reject_degenerate)) {
+        const double step_max_m =
+            params_.guess_speed_mps_max * 1e-6 * static_cast<double>(time_us - scans_.back().time_us);
+        const bool plausible = params_.guess_speed_mps_max <= 0.0 ||
+                               std::hypot(step.T_ref_scan.x_m, step.T_ref_scan.y_m) <= step_max_m;
+        if (step.ok() && !step.degenerate && plausible && step.inlier_fraction >= params_.scan_to_scan_inliers_min) {
           T_front_base = *T_front_previous_ * step.T_ref_scan;
           chained = true;
           ++stats_.scan_to_scan;
         }
       }
-      update.odometry_fallback = true;
-      ++failed_streak_;
-      scan_chained = chained && failed_streak_ >= params_.scan_to_scan_key_streak;
-      ++stats_.fallbacks;
     }
     increment_previous_ = Between(*T_front_previous_, T_front_base);
     increments_recent_.push_back(increment_previous_);
@@ -338,7 +319,7 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
   // Without odometry a failed match's pose is only the guess: not a key scan (it would
   // misplace the reference later scans are matched against), unless it anchors a new map.
   const bool unmatched = update.odometry_fallback && !guess_from_odometry && params_.skip_failed_key_scans &&
-                         !(scan_chained && params_.scan_to_scan_key_scans);
+                         !(chained && params_.scan_to_scan_key_scans);
   if (key_scans_.empty() || (IsKeyScan(T_front_base) && !unmatched) || update.new_local_map) {
     AddKeyScan(T_front_base, cloud_base);
     LocalMap& map = maps_.back();

@@ -68,29 +68,6 @@ struct Slam2dParams {
   // (fr-clinic, Intel: docs/notes-slam-accuracy.md, session 11). 0: no retry.
   double relocalize_yaw_rad = 1.5;
   double relocalize_xy_m = 0.6;
-  // During a streak of failed matches (no odometry) the robot leaves the newest key scan
-  // behind and the constant-velocity guess drifts from it: the re-search's x-y half-window
-  // grows by relocalize_xy_mps per second spent failing (since the last matched scan), up to
-  // relocalize_xy_max_m, and with relocalize_around_guess a second search is centred on the
-  // guess (the pose dead-reckoned from the last one); the best usable fit of the three wins.
-  bool relocalize_around_guess = false;
-  double relocalize_xy_mps = 0.0;
-  double relocalize_xy_max_m = 2.0;
-  // ... and the poor-jump test's distance grows with it (true): the guess is not trusted more
-  // than the window it was searched in.
-  bool poor_jump_grows = false;
-  // Without odometry, a scan still failed (or a poor jump) is matched against the previous
-  // scan alone (correlative search over the re-search's window, then ICP); when that fits
-  // scan_to_scan_inliers_min of its points the pose is the previous one times that step
-  // instead of the guess, and with scan_to_scan_key_scans it may become a key scan, so the
-  // reference follows the robot through a streak the old reference cannot see.
-  bool scan_to_scan_fallback = true;
-  double scan_to_scan_inliers_min = 0.4;
-  bool scan_to_scan_reject_degenerate = true;
-  bool scan_to_scan_key_scans = true;
-  std::int64_t scan_to_scan_streak_min = 2;  // ... from the this-many-th failed scan in a row on
-  std::int64_t scan_to_scan_key_streak = 1;  // ... only from this many failed scans in a row on
-  double scan_to_scan_inlier_distance_m = 0.2;  // the previous-scan match's inlier distance; 0: the matcher's
   // Without odometry, a scan whose match failed joins neither the matching reference nor the
   // local map: its pose is only the guess, and as a key scan it would misplace the reference
   // every later scan is matched against.
@@ -99,6 +76,22 @@ struct Slam2dParams {
   // matcher.poor_fit_inlier_fraction) that lands farther than poor_jump_m from the guess
   // counts as failed: the guess is used instead. 0: off.
   double poor_jump_m = 0.3;
+  // Without odometry, from the scan_to_scan_streak_min-th failed match in a row on, the scan
+  // is matched against the previous scan alone (a correlative search over the re-search's
+  // window around the guess, then ICP, counting inliers within scan_to_scan_inlier_distance_m);
+  // if that fits at least scan_to_scan_inliers_min of its points, is not degenerate and is no
+  // faster than guess_speed_mps_max, the scan's pose is the previous pose times that step
+  // instead of the guess, and (scan_to_scan_key_scans) it may become a key scan, so the
+  // reference follows the robot through the streak. A streak's guess is the median of
+  // increments that are themselves guesses: it freezes the last motion, and a turn begun or
+  // ended inside the streak is lost (fr-clinic: docs/notes-slam-accuracy.md, session 12).
+  // A streak of one is left alone: a lone failed scan (Intel's glitch scans, the simulator's)
+  // is better placed by the guess than chained on.
+  bool scan_to_scan_fallback = true;
+  std::int64_t scan_to_scan_streak_min = 2;
+  double scan_to_scan_inliers_min = 0.4;
+  double scan_to_scan_inlier_distance_m = 0.2;  // 0: the matcher's inlier_distance_m
+  bool scan_to_scan_key_scans = true;
   // Path length of one local map: the (and the paper's) 5 m. Shorter maps measured
   // better on the real logs (session 10, with the loop and odometry-edge settings of
   // fixtures/params/slam-2.5m-maps.yaml: Intel 0.0455 -> 0.0370 m, fr079 0.0704 -> 0.0666,
@@ -198,18 +191,12 @@ struct Slam2dParams {
     v.Field("guess_median_scans", guess_median_scans, "", "no odometry: the guess is the median of this many last increments");
     v.Field("relocalize_yaw_rad", relocalize_yaw_rad, "rad", "no odometry: yaw half-window of the re-search after a failed or poor match; 0 = none");
     v.Field("relocalize_xy_m", relocalize_xy_m, "m", "no odometry: x-y half-window of the re-search after a failed or poor match");
-    v.Field("relocalize_around_guess", relocalize_around_guess, "", "no odometry: the re-search also centred on the guess, the better fit wins");
-    v.Field("relocalize_xy_mps", relocalize_xy_mps, "m/s", "no odometry: the re-search's x-y half-window grows this much per second of failed matches");
-    v.Field("relocalize_xy_max_m", relocalize_xy_max_m, "m", "no odometry: largest x-y half-window of the re-search");
-    v.Field("poor_jump_grows", poor_jump_grows, "", "no odometry: poor_jump_m grows with the re-search's window");
-    v.Field("scan_to_scan_fallback", scan_to_scan_fallback, "", "no odometry: a failed match is matched against the previous scan alone");
-    v.Field("scan_to_scan_inliers_min", scan_to_scan_inliers_min, "", "no odometry: inlier share the previous-scan match needs");
-    v.Field("scan_to_scan_reject_degenerate", scan_to_scan_reject_degenerate, "", "no odometry: a degenerate previous-scan match is not used");
-    v.Field("scan_to_scan_inlier_distance_m", scan_to_scan_inlier_distance_m, "m", "no odometry: inlier distance of the previous-scan match; 0 = the matcher's");
-    v.Field("scan_to_scan_streak_min", scan_to_scan_streak_min, "", "no odometry: the previous-scan match is tried from this many failed scans in a row");
-    v.Field("scan_to_scan_key_streak", scan_to_scan_key_streak, "", "no odometry: a scan placed by the previous scan becomes a key scan only this deep in a failure streak");
-    v.Field("scan_to_scan_key_scans", scan_to_scan_key_scans, "", "no odometry: a scan placed by the previous scan may become a key scan");
     v.Field("poor_jump_m", poor_jump_m, "m", "no odometry: a poor match farther than this from the guess fails; 0 = never");
+    v.Field("scan_to_scan_fallback", scan_to_scan_fallback, "", "no odometry: deep in a failure streak, match the previous scan alone");
+    v.Field("scan_to_scan_streak_min", scan_to_scan_streak_min, "", "no odometry: the previous-scan match from this many failed matches in a row");
+    v.Field("scan_to_scan_inliers_min", scan_to_scan_inliers_min, "", "no odometry: inlier share the previous-scan match needs");
+    v.Field("scan_to_scan_inlier_distance_m", scan_to_scan_inlier_distance_m, "m", "no odometry: inlier distance of the previous-scan match; 0 = the matcher's");
+    v.Field("scan_to_scan_key_scans", scan_to_scan_key_scans, "", "no odometry: a scan placed by the previous scan may become a key scan");
     v.Field("skip_failed_key_scans", skip_failed_key_scans, "", "no odometry: a failed match never becomes a key scan");
     v.Field("key_distance_m", key_distance_m, "m", "motion from the last key scan that makes a key scan");
     v.Field("key_yaw_rad", key_yaw_rad, "rad", "rotation from the last key scan that makes a key scan");
@@ -282,7 +269,7 @@ struct Slam2dStats {
   std::int64_t fallbacks = 0;
   std::int64_t relocalizations = 0;  // no odometry: failed or poor matches searched again (relocalize_*)
   std::int64_t relocalized = 0;      // ... of which the wide search matched
-  std::int64_t scan_to_scan = 0;     // no odometry: failed scans placed by the previous scan instead
+  std::int64_t scan_to_scan = 0;     // no odometry: failed scans placed by the previous scan (scan_to_scan_*)
   std::int64_t degenerate = 0;
   std::int64_t local_maps = 0;
   std::int64_t loop_candidates = 0;
@@ -364,9 +351,8 @@ class Slam2d {
   std::optional<Pose2> T_front_previous_;
   Pose2 increment_previous_;       // T_prev_scan, for the constant-velocity guess
   std::deque<Pose2> increments_recent_;  // the last guess_median_scans increments (no odometry)
-  PointCloud2 cloud_previous_;     // the previous scan's points (scan_to_scan_fallback)
-  std::int64_t failed_streak_ = 0;  // consecutive scans whose reference match failed (no odometry)
-  TimeUs last_matched_us_ = 0;     // the newest scan whose match was used (or the first scan)
+  std::int64_t failed_streak_ = 0;  // consecutive scans whose match failed (or was a poor jump)
+  PointCloud2 cloud_previous_;      // the previous scan's points (no odometry, scan_to_scan_fallback)
   std::deque<KeyScan> key_scans_;  // newest at the back, at most recent_scans
   PointCloud2 reference_;          // key scans in the newest key scan's frame
   // reference_ prepared for matching (tree, normals): it changes only at key scans, and

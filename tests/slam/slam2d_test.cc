@@ -479,5 +479,52 @@ TEST_CASE("slam2d: exact odometry in a featureless corridor maps its true length
   }
 }
 
+// Laser only through a streak of failed matches (session 12; fr-clinic laser only lost its
+// heading in such streaks: scans 3063-3079, 3114-3152 and 5575-5581 fit the reference
+// within 0.1 m nowhere, even with odometry, yet two consecutive scans fit each other within
+// 0.2 m). Here the ring's scans `first`..`last` (the first corner, scans 150-166, and a few
+// either side) read `short_fraction` short, as through dust: against the clean reference the
+// matches fail, while consecutive dusty scans agree. Before (scan_to_scan_fallback off,
+// main's rules): the median guess, fed its own repeats, froze the motion of the last matched
+// scan and the reference stayed behind; measured 2.37 m at most, 15 fallbacks. With the
+// previous-scan fallback: one chained scan joins the reference, the later dusty scans match
+// it: 0.68 m (the rest is the dusty ranges' own 15 % short steps), 2 fallbacks.
+// Measured, not checked: 25 % short gives 2.17 m before, 1.07 m after.
+Errors RunDustyStreak(bool scan_to_scan, double short_fraction, std::size_t first, std::size_t last, Slam2dStats* stats) {
+  Slam2dParams params;
+  params.use_odometry = false;
+  params.loop_closure.enabled = false;
+  params.scan_to_scan_fallback = scan_to_scan;
+  Slam2d slam(params);
+  const World world = RingWorld();
+  const std::vector<Pose2> path = TruePath();
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    LaserScan scan = CastScan(world, path[i]);
+    const float scale = (i >= first && i <= last) ? static_cast<float>(1.0 - short_fraction) : 1.0f;
+    for (std::size_t b = 0; b < scan.ranges_m.size(); ++b) {
+      scan.ranges_m[b] = scale * scan.ranges_m[b] + Noise(static_cast<int>(i), static_cast<int>(b));
+    }
+    slam.AddScan(1'000'000 + static_cast<TimeUs>(i) * 200'000, scan, MountPose{});
+  }
+  *stats = slam.stats();
+  return ErrorsOf(slam.Trajectory(), path);
+}
+
+TEST_CASE("slam2d: without odometry, a streak of failed matches is carried by the previous scan") {
+  Slam2dStats before_stats;
+  Slam2dStats after_stats;
+  const Errors before = RunDustyStreak(false, 0.15, 148, 170, &before_stats);
+  const Errors after = RunDustyStreak(true, 0.15, 148, 170, &after_stats);
+  INFO("without: max " << before.position_m_max << " m, yaw " << before.yaw_rad_max << " rad, fallbacks "
+                       << before_stats.fallbacks << "; with: max " << after.position_m_max << " m, yaw " << after.yaw_rad_max
+                       << " rad, fallbacks " << after_stats.fallbacks << ", chained " << after_stats.scan_to_scan);
+  CHECK(before.position_m_max > 1.5);  // the failure is there without the fallback
+  CHECK(before_stats.scan_to_scan == 0);
+  CHECK(after_stats.scan_to_scan >= 1);
+  CHECK(after_stats.fallbacks < before_stats.fallbacks);
+  CHECK(after.position_m_max < 1.0);
+  CHECK(after.yaw_rad_max < 0.03);
+}
+
 }  // namespace
 }  // namespace adit::slam
