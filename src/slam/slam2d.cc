@@ -235,6 +235,20 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
                                                                          : Matrix3::Zero().eval();
     ScanMatchResult match =
         MatchScansWithPrior(*reference_model_, cloud_base, Between(T_front_key, T_front_guess), prior, params_.matcher);
+    if (!guess_from_odometry && params_.degenerate_turn_share > 0.0 && match.ok() && match.degenerate &&
+        std::abs(match.degenerate_direction(2)) >= params_.degenerate_turn_share && increment_guess.yaw_rad != 0.0) {
+      // Without odometry, a match that leaves a turning direction open keeps the guess's turn
+      // along it, and the median guess repeats that turn scan after scan (fr-clinic scans
+      // 2553-2564: 9.6 degrees a scan while the robot drove straight). Matched again from the
+      // guess without its turn; kept if it fits as many points.
+      Pose2 straight = increment_guess;
+      straight.yaw_rad = 0.0;
+      ScanMatchResult calm = MatchScansWithPrior(*reference_model_, cloud_base,
+                                                 Between(T_front_key, *T_front_previous_ * straight), prior, params_.matcher);
+      if (calm.ok() && calm.inlier_fraction >= match.inlier_fraction - params_.degenerate_turn_inliers_slack) {
+        match = std::move(calm);
+      }
+    }
     if ((!match.ok() || match.inlier_fraction < params_.matcher.poor_fit_inlier_fraction) && !guess_from_odometry &&
         params_.relocalize_yaw_rad > 0.0) {
       // Without odometry, a failed or poor match: the guess repeated a motion that changed

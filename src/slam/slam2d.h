@@ -12,7 +12,8 @@
 //   2. Match the scan against the last recent_scans key scans stacked in the newest key
 //      scan's frame. A failed match falls back on the guess and is flagged. Without
 //      odometry a failed or poor match is first searched again, wide in yaw, around the
-//      newest key scan, and a failed scan never becomes a key scan.
+//      newest key scan, and a failed scan never becomes a key scan -- except, from the
+//      second failure in a row on, one placed by a match against the previous scan alone.
 //   3. Key scan: when the scan moved key_distance_m or turned key_yaw_rad from the last key
 //      scan it joins the recent scans and the current local map's points.
 //   4. Local map: when the current map spans local_map_distance_m of path (or holds
@@ -92,6 +93,12 @@ struct Slam2dParams {
   double scan_to_scan_inliers_min = 0.4;
   double scan_to_scan_inlier_distance_m = 0.2;  // 0: the matcher's inlier_distance_m
   bool scan_to_scan_key_scans = true;
+  // Without odometry, a degenerate match whose weakest direction turns (|yaw component| of the
+  // unit eigenvector, scaled coordinates, >= degenerate_turn_share) is redone from the guess
+  // without its turn, and kept if its inlier share is within degenerate_turn_inliers_slack.
+  // 0: off.
+  double degenerate_turn_share = 0.0;
+  double degenerate_turn_inliers_slack = 0.02;
   // Path length of one local map: the (and the paper's) 5 m. Shorter maps measured
   // better on the real logs (session 10, with the loop and odometry-edge settings of
   // fixtures/params/slam-2.5m-maps.yaml: Intel 0.0455 -> 0.0370 m, fr079 0.0704 -> 0.0666,
@@ -197,6 +204,8 @@ struct Slam2dParams {
     v.Field("scan_to_scan_inliers_min", scan_to_scan_inliers_min, "", "no odometry: inlier share the previous-scan match needs");
     v.Field("scan_to_scan_inlier_distance_m", scan_to_scan_inlier_distance_m, "m", "no odometry: inlier distance of the previous-scan match; 0 = the matcher's");
     v.Field("scan_to_scan_key_scans", scan_to_scan_key_scans, "", "no odometry: a scan placed by the previous scan may become a key scan");
+    v.Field("degenerate_turn_share", degenerate_turn_share, "", "no odometry: a degenerate match turning this much along its weak direction is redone without the guess's turn; 0 = off");
+    v.Field("degenerate_turn_inliers_slack", degenerate_turn_inliers_slack, "", "no odometry: inlier share the turn-free redo may lose");
     v.Field("skip_failed_key_scans", skip_failed_key_scans, "", "no odometry: a failed match never becomes a key scan");
     v.Field("key_distance_m", key_distance_m, "m", "motion from the last key scan that makes a key scan");
     v.Field("key_yaw_rad", key_yaw_rad, "rad", "rotation from the last key scan that makes a key scan");
