@@ -50,6 +50,9 @@ bool Slam2dParams::IsValid(std::string* why) const {
       scan_to_scan_streak_min < 1) {
     return fail("slam2d.scan_to_scan_inliers_min must be in [0, 1], scan_to_scan_inlier_distance_m >= 0, scan_to_scan_streak_min >= 1");
   }
+  if (!(degenerate_turn_share >= 0.0 && degenerate_turn_share <= 1.0) || !(degenerate_turn_inliers_slack >= 0.0)) {
+    return fail("slam2d.degenerate_turn_share must be in [0, 1] and degenerate_turn_inliers_slack >= 0");
+  }
   if (!(local_map_distance_m > 0.0)) return fail("slam2d.local_map_distance_m must be > 0");
   if (local_map_key_scans_max < 1) return fail("slam2d.local_map_key_scans_max must be >= 1");
   if (!(local_map_voxel_m > 0.0)) return fail("slam2d.local_map_voxel_m must be > 0");
