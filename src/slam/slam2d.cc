@@ -46,6 +46,13 @@ bool Slam2dParams::IsValid(std::string* why) const {
   if (!(relocalize_yaw_rad >= 0.0 && relocalize_yaw_rad <= 3.1416) || !(relocalize_xy_m > 0.0)) {
     return fail("slam2d.relocalize_yaw_rad must be in [0, pi] and relocalize_xy_m > 0");
   }
+  if (!(scan_to_scan_inliers_min >= 0.0 && scan_to_scan_inliers_min <= 1.0) || !(scan_to_scan_inlier_distance_m >= 0.0) ||
+      scan_to_scan_streak_min < 1) {
+    return fail("slam2d.scan_to_scan_inliers_min must be in [0, 1], scan_to_scan_inlier_distance_m >= 0, scan_to_scan_streak_min >= 1");
+  }
+  if (!(degenerate_turn_share >= 0.0 && degenerate_turn_share <= 1.0) || !(degenerate_turn_inliers_slack >= 0.0)) {
+    return fail("slam2d.degenerate_turn_share must be in [0, 1] and degenerate_turn_inliers_slack >= 0");
+  }
   if (!(local_map_distance_m > 0.0)) return fail("slam2d.local_map_distance_m must be > 0");
   if (local_map_key_scans_max < 1) return fail("slam2d.local_map_key_scans_max must be >= 1");
   if (!(local_map_voxel_m > 0.0)) return fail("slam2d.local_map_voxel_m must be > 0");
@@ -218,6 +225,7 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
   ++stats_.scans;
   Pose2 T_front_base;
   const bool guess_from_odometry = GuessFromOdometry();
+  bool chained = false;  // no odometry: a failed match placed by the previous scan instead (scan_to_scan_*)
   if (!T_front_previous_) {
     T_front_base = Pose2{};  // the first scan defines the map frame
   } else {
@@ -230,6 +238,20 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
                                                                          : Matrix3::Zero().eval();
     ScanMatchResult match =
         MatchScansWithPrior(*reference_model_, cloud_base, Between(T_front_key, T_front_guess), prior, params_.matcher);
+    if (!guess_from_odometry && params_.degenerate_turn_share > 0.0 && match.ok() && match.degenerate &&
+        std::abs(match.degenerate_direction(2)) >= params_.degenerate_turn_share && increment_guess.yaw_rad != 0.0) {
+      // Without odometry, a match that leaves a turning direction open keeps the guess's turn
+      // along it, and the median guess repeats that turn scan after scan (fr-clinic scans
+      // 2553-2564: 9.6 degrees a scan while the robot drove straight). Matched again from the
+      // guess without its turn; kept if it fits as many points.
+      Pose2 straight = increment_guess;
+      straight.yaw_rad = 0.0;
+      ScanMatchResult calm = MatchScansWithPrior(*reference_model_, cloud_base,
+                                                 Between(T_front_key, *T_front_previous_ * straight), prior, params_.matcher);
+      if (calm.ok() && calm.inlier_fraction >= match.inlier_fraction - params_.degenerate_turn_inliers_slack) {
+        match = std::move(calm);
+      }
+    }
     if ((!match.ok() || match.inlier_fraction < params_.matcher.poor_fit_inlier_fraction) && !guess_from_odometry &&
         params_.relocalize_yaw_rad > 0.0) {
       // Without odometry, a failed or poor match: the guess repeated a motion that changed
@@ -258,6 +280,7 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
     if (match.ok() && !poor_jump) {
       T_front_base = T_front_key * match.T_ref_scan;
       update.matched = true;
+      failed_streak_ = 0;
       update.degenerate = match.degenerate;
       ++stats_.matched;
       stats_.degenerate += match.degenerate ? 1 : 0;
@@ -265,6 +288,30 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
       T_front_base = T_front_guess;
       update.odometry_fallback = true;
       ++stats_.fallbacks;
+      ++failed_streak_;
+      if (!guess_from_odometry && params_.scan_to_scan_fallback && !cloud_previous_.empty() &&
+          failed_streak_ >= params_.scan_to_scan_streak_min) {
+        // Without odometry, deep in a failure streak (a turn through a doorway, clutter: the
+        // reference left behind fits nowhere) the scan is matched against the previous scan
+        // alone, so laser odometry, not the frozen constant-velocity guess, carries the pose.
+        ScanMatchParams chain = params_.matcher;
+        chain.correlative_always = true;
+        chain.correlative.window_yaw_rad = std::max(params_.relocalize_yaw_rad, chain.correlative.window_yaw_rad);
+        chain.correlative.window_xy_m = params_.relocalize_xy_m;
+        if (params_.scan_to_scan_inlier_distance_m > 0.0) chain.inlier_distance_m = params_.scan_to_scan_inlier_distance_m;
+        const ScanMatchResult step = MatchScans(cloud_previous_, cloud_base, increment_guess, chain);
+        // Not faster than the guess's own bound: CARMEN logs hold scans stamped 1 ms apart
+        // (Intel), whose step no robot makes.
+        const double step_max_m =
+            params_.guess_speed_mps_max * 1e-6 * static_cast<double>(time_us - scans_.back().time_us);
+        const bool plausible = params_.guess_speed_mps_max <= 0.0 ||
+                               std::hypot(step.T_ref_scan.x_m, step.T_ref_scan.y_m) <= step_max_m;
+        if (step.ok() && !step.degenerate && plausible && step.inlier_fraction >= params_.scan_to_scan_inliers_min) {
+          T_front_base = *T_front_previous_ * step.T_ref_scan;
+          chained = true;
+          ++stats_.scan_to_scan;
+        }
+      }
     }
     increment_previous_ = Between(*T_front_previous_, T_front_base);
     increments_recent_.push_back(increment_previous_);
@@ -288,7 +335,8 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
   // Step 3: key scans feed both the matching reference and the local map.
   // Without odometry a failed match's pose is only the guess: not a key scan (it would
   // misplace the reference later scans are matched against), unless it anchors a new map.
-  const bool unmatched = update.odometry_fallback && !guess_from_odometry && params_.skip_failed_key_scans;
+  const bool unmatched = update.odometry_fallback && !guess_from_odometry && params_.skip_failed_key_scans &&
+                         !(chained && params_.scan_to_scan_key_scans);
   if (key_scans_.empty() || (IsKeyScan(T_front_base) && !unmatched) || update.new_local_map) {
     AddKeyScan(T_front_base, cloud_base);
     LocalMap& map = maps_.back();
@@ -296,6 +344,7 @@ Slam2dUpdate Slam2d::AddScan(TimeUs time_us, const LaserScan& scan, const MountP
     AppendTransformed(near, Between(map.T_front_anchor, T_front_base), &map.cloud_anchor);
     ++map.key_scans;
   }
+  if (!guess_from_odometry && params_.scan_to_scan_fallback) cloud_previous_ = cloud_base;
   const LocalMap& map = maps_.back();
   scans_.push_back({time_us, map.index, Between(map.T_front_anchor, T_front_base)});
   update.T_map_base = AnchorPose(map.index) * scans_.back().T_anchor_base;

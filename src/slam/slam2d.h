@@ -12,7 +12,8 @@
 //   2. Match the scan against the last recent_scans key scans stacked in the newest key
 //      scan's frame. A failed match falls back on the guess and is flagged. Without
 //      odometry a failed or poor match is first searched again, wide in yaw, around the
-//      newest key scan, and a failed scan never becomes a key scan.
+//      newest key scan, and a failed scan never becomes a key scan -- except, from the
+//      second failure in a row on, one placed by a match against the previous scan alone.
 //   3. Key scan: when the scan moved key_distance_m or turned key_yaw_rad from the last key
 //      scan it joins the recent scans and the current local map's points.
 //   4. Local map: when the current map spans local_map_distance_m of path (or holds
@@ -76,6 +77,28 @@ struct Slam2dParams {
   // matcher.poor_fit_inlier_fraction) that lands farther than poor_jump_m from the guess
   // counts as failed: the guess is used instead. 0: off.
   double poor_jump_m = 0.3;
+  // Without odometry, from the scan_to_scan_streak_min-th failed match in a row on, the scan
+  // is matched against the previous scan alone (a correlative search over the re-search's
+  // window around the guess, then ICP, counting inliers within scan_to_scan_inlier_distance_m);
+  // if that fits at least scan_to_scan_inliers_min of its points, is not degenerate and is no
+  // faster than guess_speed_mps_max, the scan's pose is the previous pose times that step
+  // instead of the guess, and (scan_to_scan_key_scans) it may become a key scan, so the
+  // reference follows the robot through the streak. A streak's guess is the median of
+  // increments that are themselves guesses: it freezes the last motion, and a turn begun or
+  // ended inside the streak is lost (fr-clinic: docs/notes-slam-accuracy.md, session 12).
+  // A streak of one is left alone: a lone failed scan (Intel's glitch scans, the simulator's)
+  // is better placed by the guess than chained on.
+  bool scan_to_scan_fallback = true;
+  std::int64_t scan_to_scan_streak_min = 2;
+  double scan_to_scan_inliers_min = 0.4;
+  double scan_to_scan_inlier_distance_m = 0.2;  // 0: the matcher's inlier_distance_m
+  bool scan_to_scan_key_scans = true;
+  // Without odometry, a degenerate match whose weakest direction turns (|yaw component| of the
+  // unit eigenvector, scaled coordinates, >= degenerate_turn_share) is redone from the guess
+  // without its turn, and kept if its inlier share is within degenerate_turn_inliers_slack.
+  // 0: off.
+  double degenerate_turn_share = 0.0;
+  double degenerate_turn_inliers_slack = 0.02;
   // Path length of one local map: the (and the paper's) 5 m. Shorter maps measured
   // better on the real logs (session 10, with the loop and odometry-edge settings of
   // fixtures/params/slam-2.5m-maps.yaml: Intel 0.0455 -> 0.0370 m, fr079 0.0704 -> 0.0666,
@@ -176,6 +199,13 @@ struct Slam2dParams {
     v.Field("relocalize_yaw_rad", relocalize_yaw_rad, "rad", "no odometry: yaw half-window of the re-search after a failed or poor match; 0 = none");
     v.Field("relocalize_xy_m", relocalize_xy_m, "m", "no odometry: x-y half-window of the re-search after a failed or poor match");
     v.Field("poor_jump_m", poor_jump_m, "m", "no odometry: a poor match farther than this from the guess fails; 0 = never");
+    v.Field("scan_to_scan_fallback", scan_to_scan_fallback, "", "no odometry: deep in a failure streak, match the previous scan alone");
+    v.Field("scan_to_scan_streak_min", scan_to_scan_streak_min, "", "no odometry: the previous-scan match from this many failed matches in a row");
+    v.Field("scan_to_scan_inliers_min", scan_to_scan_inliers_min, "", "no odometry: inlier share the previous-scan match needs");
+    v.Field("scan_to_scan_inlier_distance_m", scan_to_scan_inlier_distance_m, "m", "no odometry: inlier distance of the previous-scan match; 0 = the matcher's");
+    v.Field("scan_to_scan_key_scans", scan_to_scan_key_scans, "", "no odometry: a scan placed by the previous scan may become a key scan");
+    v.Field("degenerate_turn_share", degenerate_turn_share, "", "no odometry: a degenerate match turning this much along its weak direction is redone without the guess's turn; 0 = off");
+    v.Field("degenerate_turn_inliers_slack", degenerate_turn_inliers_slack, "", "no odometry: inlier share the turn-free redo may lose");
     v.Field("skip_failed_key_scans", skip_failed_key_scans, "", "no odometry: a failed match never becomes a key scan");
     v.Field("key_distance_m", key_distance_m, "m", "motion from the last key scan that makes a key scan");
     v.Field("key_yaw_rad", key_yaw_rad, "rad", "rotation from the last key scan that makes a key scan");
@@ -248,6 +278,7 @@ struct Slam2dStats {
   std::int64_t fallbacks = 0;
   std::int64_t relocalizations = 0;  // no odometry: failed or poor matches searched again (relocalize_*)
   std::int64_t relocalized = 0;      // ... of which the wide search matched
+  std::int64_t scan_to_scan = 0;     // no odometry: failed scans placed by the previous scan (scan_to_scan_*)
   std::int64_t degenerate = 0;
   std::int64_t local_maps = 0;
   std::int64_t loop_candidates = 0;
@@ -329,6 +360,8 @@ class Slam2d {
   std::optional<Pose2> T_front_previous_;
   Pose2 increment_previous_;       // T_prev_scan, for the constant-velocity guess
   std::deque<Pose2> increments_recent_;  // the last guess_median_scans increments (no odometry)
+  std::int64_t failed_streak_ = 0;  // consecutive scans whose match failed (or was a poor jump)
+  PointCloud2 cloud_previous_;      // the previous scan's points (no odometry, scan_to_scan_fallback)
   std::deque<KeyScan> key_scans_;  // newest at the back, at most recent_scans
   PointCloud2 reference_;          // key scans in the newest key scan's frame
   // reference_ prepared for matching (tree, normals): it changes only at key scans, and
