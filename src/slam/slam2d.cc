@@ -40,6 +40,10 @@ bool Slam2dParams::IsValid(std::string* why) const {
   };
   if (recent_scans < 1 || recent_scans > 100) return fail("slam2d.recent_scans must be in 1..100");
   if (!(reference_normal_span_m >= 0.0)) return fail("slam2d.reference_normal_span_m must be >= 0");
+  if (reference_map_scans < 0 || reference_map_scans > 100000 || !(reference_map_voxel_m > 0.0) ||
+      !(reference_map_range_m > 0.0) || reference_map_every < 1) {
+    return fail("slam2d reference map: scans in 0..100000, voxel_m and range_m > 0, every >= 1");
+  }
   if (!(key_distance_m >= 0.0) || !(key_yaw_rad >= 0.0)) return fail("slam2d key thresholds must be >= 0");
   if (!(guess_speed_mps_max >= 0.0)) return fail("slam2d.guess_speed_mps_max must be >= 0");
   if (guess_median_scans < 1 || guess_median_scans > 99) return fail("slam2d.guess_median_scans must be in 1..99");
@@ -310,13 +314,85 @@ bool Slam2d::IsKeyScan(const Pose2& T_front_base) const {
 void Slam2d::AddKeyScan(const Pose2& T_front_base, const PointCloud2& cloud_base) {
   key_scans_.push_back({T_front_base, cloud_base, {}});
   if (params_.reference_normals_per_scan) key_scans_.back().lines_base = FitScanLines(cloud_base, params_.matcher, params_.reference_normal_span_m);
-  while (static_cast<std::int64_t>(key_scans_.size()) > params_.recent_scans) key_scans_.pop_front();
+  while (static_cast<std::int64_t>(key_scans_.size()) > params_.recent_scans) {
+    if (params_.reference_map_scans > 0) {
+      // The key scan leaving the recent window joins the reference map; the oldest of the
+      // map's window leaves it.
+      AddToReferenceMap(key_scans_.front(), 1.0);
+      map_key_scans_.push_back(std::move(key_scans_.front()));
+      while (static_cast<std::int64_t>(map_key_scans_.size()) > params_.reference_map_scans) {
+        AddToReferenceMap(map_key_scans_.front(), -1.0);
+        map_key_scans_.pop_front();
+      }
+    }
+    key_scans_.pop_front();
+  }
   RebuildReference();
+}
+
+void Slam2d::AddToReferenceMap(const KeyScan& key, double sign) {
+  const double voxel_m = params_.reference_map_voxel_m;
+  const double c = std::cos(key.T_front_base.yaw_rad);
+  const double s = std::sin(key.T_front_base.yaw_rad);
+  for (const Eigen::Vector2d& p : key.cloud_base.points_m) {
+    if (!p.allFinite()) continue;
+    const Eigen::Vector2d q(key.T_front_base.x_m + c * p.x() - s * p.y(), key.T_front_base.y_m + s * p.x() + c * p.y());
+    const std::pair<std::int64_t, std::int64_t> cell{static_cast<std::int64_t>(std::floor(q.x() / voxel_m)),
+                                                     static_cast<std::int64_t>(std::floor(q.y() / voxel_m))};
+    if (sign > 0.0) {
+      VoxelSum& voxel = map_voxels_[cell];
+      voxel.sum_m += q;
+      ++voxel.count;
+    } else {
+      // The same point, transformed by the same arithmetic, lands in the same cell.
+      auto it = map_voxels_.find(cell);
+      ADIT_CHECK(it != map_voxels_.end());
+      if (--it->second.count == 0) {
+        map_voxels_.erase(it);
+      } else {
+        it->second.sum_m -= q;
+      }
+    }
+  }
+}
+
+void Slam2d::RefreshReferenceMap() {
+  // The voxel means near the newest key scan, in the front end's frame, with their lines.
+  const Pose2& T_front_newest = key_scans_.back().T_front_base;
+  const Eigen::Vector2d centre(T_front_newest.x_m, T_front_newest.y_m);
+  const double range2_m2 = params_.reference_map_range_m * params_.reference_map_range_m;
+  PointCloud2 means;
+  means.points_m.reserve(map_voxels_.size());
+  for (const auto& [cell, voxel] : map_voxels_) {
+    const Eigen::Vector2d mean_m = voxel.sum_m / static_cast<double>(voxel.count);
+    if ((mean_m - centre).squaredNorm() <= range2_m2) means.points_m.push_back(mean_m);
+  }
+  map_lines_front_ = FitScanLines(means, params_.matcher);
 }
 
 void Slam2d::RebuildReference() {
   reference_.points_m.clear();
   const Pose2& T_front_newest = key_scans_.back().T_front_base;
+  if (params_.reference_map_scans > 0 && !map_voxels_.empty()) {
+    // Scan-to-local-map: the recent key scans (each with its own lines, or their stack's),
+    // and the voxel map's means with the lines fitted on them at the last refresh.
+    if (map_lines_front_.cloud.empty() || ++key_scans_since_map_refresh_ >= params_.reference_map_every) {
+      RefreshReferenceMap();
+      key_scans_since_map_refresh_ = 0;
+    }
+    std::vector<PlacedScanLines> parts;
+    ScanLines stack_lines;
+    if (params_.reference_normals_per_scan) {
+      for (const KeyScan& key : key_scans_) parts.push_back({&key.lines_base, Between(T_front_newest, key.T_front_base)});
+    } else {
+      for (const KeyScan& key : key_scans_) AppendTransformed(key.cloud_base, Between(T_front_newest, key.T_front_base), &reference_);
+      stack_lines = FitScanLines(reference_, params_.matcher);
+      parts.push_back({&stack_lines, Pose2{}});
+    }
+    parts.push_back({&map_lines_front_, T_front_newest.Inverse()});
+    reference_model_.emplace(parts, params_.matcher);
+    return;
+  }
   if (params_.reference_normals_per_scan) {
     std::vector<PlacedScanLines> parts;
     parts.reserve(key_scans_.size());

@@ -27,8 +27,10 @@
 
 #include <cstdint>
 #include <deque>
+#include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "base/frame.h"
@@ -53,6 +55,19 @@ struct Slam2dParams {
   // With reference_normals_per_scan: a key scan's normal neighbourhood grows until it spans
   // this much (FitScanLines' span_m_min); 0: normal_neighbors points, however close.
   double reference_normal_span_m = 0.0;
+  // Scan-to-local-map matching (Cartographer's scan-to-submap idea; session 12, off by
+  // default): the key scans that left the recent_scans window, up to reference_map_scans of
+  // them, stay in the reference as one voxel grid in the front end's frame, one point per
+  // voxel of edge reference_map_voxel_m at the mean of the points in it (the range noise
+  // of walls seen from several poses averages out, and the neighbours a normal is fitted on
+  // span the wall, not a blob of samples). Only voxels within reference_map_range_m of the
+  // newest key scan join; the grid's points and normals are refreshed every
+  // reference_map_every key scans (the recent key scans stay exact at every key scan).
+  // 0 scans: off (the reference is the recent key scans alone).
+  std::int64_t reference_map_scans = 0;
+  double reference_map_voxel_m = 0.05;
+  double reference_map_range_m = 15.0;
+  std::int64_t reference_map_every = 5;
   double key_distance_m = 0.1;             // motion that makes a new key scan...
   double key_yaw_rad = 0.05;               // ...or this rotation (~3 degrees)
   double guess_speed_mps_max = 2.0;        // without odometry: the constant-velocity guess's bound
@@ -171,6 +186,10 @@ struct Slam2dParams {
     v.Field("recent_scans", recent_scans, "", "key scans stacked as the matching reference");
     v.Field("reference_normals_per_scan", reference_normals_per_scan, "", "fit each key scan's line normals on its own points before stacking");
     v.Field("reference_normal_span_m", reference_normal_span_m, "m", "per-scan normals: smallest span of a normal's neighbourhood; 0 = normal_neighbors points");
+    v.Field("reference_map_scans", reference_map_scans, "", "older key scans kept in the reference as a voxel-mean map; 0 = off");
+    v.Field("reference_map_voxel_m", reference_map_voxel_m, "m", "voxel edge of the reference map (one mean point per voxel)");
+    v.Field("reference_map_range_m", reference_map_range_m, "m", "reference map points kept within this of the newest key scan");
+    v.Field("reference_map_every", reference_map_every, "", "key scans between refreshes of the reference map's points and normals");
     v.Field("guess_speed_mps_max", guess_speed_mps_max, "m/s", "bound of the constant-velocity guess (no odometry); 0 = none");
     v.Field("guess_median_scans", guess_median_scans, "", "no odometry: the guess is the median of this many last increments");
     v.Field("relocalize_yaw_rad", relocalize_yaw_rad, "rad", "no odometry: yaw half-window of the re-search after a failed or poor match; 0 = none");
@@ -310,6 +329,8 @@ class Slam2d {
   double FirmSigmaM(const Pose2& increment) const;
   double FirmSigmaRad(const Pose2& increment) const;
   void RebuildReference();
+  void AddToReferenceMap(const KeyScan& key, double sign);
+  void RefreshReferenceMap();
   bool IsKeyScan(const Pose2& T_front_base) const;
   void AddKeyScan(const Pose2& T_front_base, const PointCloud2& cloud_base);
   void StartLocalMap(TimeUs time_us, const Pose2& T_front_base);
@@ -334,6 +355,18 @@ class Slam2d {
   // reference_ prepared for matching (tree, normals): it changes only at key scans, and
   // most scans are not key scans.
   std::optional<ScanReference> reference_model_;
+  // Reference map (reference_map_scans > 0): the key scans older than the recent window,
+  // oldest first, and the voxel sums of their points in the front end's frame (an ordered
+  // map: iteration order is the voxels' integer order, never a hash's); the lines fitted on
+  // the voxel means at the last refresh, in the front end's frame.
+  struct VoxelSum {
+    Eigen::Vector2d sum_m = Eigen::Vector2d::Zero();
+    std::int64_t count = 0;
+  };
+  std::deque<KeyScan> map_key_scans_;
+  std::map<std::pair<std::int64_t, std::int64_t>, VoxelSum> map_voxels_;
+  ScanLines map_lines_front_;
+  std::int64_t key_scans_since_map_refresh_ = 0;
   // Back end.
   std::vector<LocalMap> maps_;
   PoseGraph graph_;
