@@ -481,3 +481,91 @@ TEST_CASE("slam2d: exact odometry in a featureless corridor maps its true length
 
 }  // namespace
 }  // namespace adit::slam
+
+namespace adit::slam {
+namespace {
+
+// Scan-to-local-map matching (Slam2dParams::reference_map_scans; docs/notes-slam-accuracy.md,
+// session 12): the key scans older than the recent two, voxel-averaged, replace the dense
+// stack's older samples. The sampling bias of the stacked normals (the test above) must
+// shrink: the exact-odometry corridor's 40 m must come out nearer 40 than with the stack, and
+// the lateral drift smaller.
+TEST_CASE("slam2d: the voxel-mean reference map shortens the featureless corridor less than the stack") {
+  for (double step_m : {0.02, 0.05, 0.1}) {
+    const int steps = static_cast<int>(std::lround(40.0 / step_m));
+    Slam2dParams stacked;
+    Slam2dParams mapped;
+    mapped.recent_scans = 2;
+    mapped.reference_map_scans = 20;
+    mapped.reference_map_every = 1;
+    const CorridorRun before = RunCorridor(step_m, steps, true, 1.0, stacked);
+    const CorridorRun after = RunCorridor(step_m, steps, true, 1.0, mapped);
+    INFO("step " << step_m << " m: stack " << before.final_estimate.x_m << " m (y " << before.final_estimate.y_m
+                 << ", degenerate " << before.stats.degenerate << " of " << before.stats.scans << "), map "
+                 << after.final_estimate.x_m << " m (y " << after.final_estimate.y_m << ", degenerate "
+                 << after.stats.degenerate << ")");
+    // Measured (stack -> map, recent_scans 2, reference_map_scans 20, every key scan): 39.44 ->
+    // 39.68 m, 39.14 -> 39.54, 39.56 -> 39.92 at 0.02 / 0.05 / 0.1 m steps; lateral y -0.065 ->
+    // -0.002, -0.081 -> -0.004, -0.113 -> -0.031 m. Still short of 40 (per-scan normals get
+    // 39.74-40.00): the two recent key scans' dense stack keeps part of the bias.
+    CHECK(std::abs(after.final_estimate.x_m - 40.0) < 0.7 * std::abs(before.final_estimate.x_m - 40.0));
+    CHECK(std::abs(after.final_estimate.y_m) < 0.5 * std::abs(before.final_estimate.y_m));
+    CHECK(std::abs(after.final_estimate.yaw_rad) < 0.003);
+  }
+}
+
+// The ring with range noise, loop closure off (the front end's chain alone): the error of
+// each 1 s (5-scan) step against the truth's, with the stack and with the reference map.
+double MeanStepError(const std::vector<StampedPose>& trajectory) {
+  const std::vector<Pose2> path = TruePath();
+  REQUIRE(trajectory.size() == path.size());
+  double sum = 0.0;
+  int count = 0;
+  for (std::size_t i = 5; i < path.size(); ++i) {
+    const Pose2 truth = Between(path[i - 5], path[i]);
+    const Pose2 estimate = Between(trajectory[i - 5].T_map_base, trajectory[i].T_map_base);
+    sum += std::hypot(estimate.x_m - truth.x_m, estimate.y_m - truth.y_m);
+    ++count;
+  }
+  return sum / count;
+}
+
+TEST_CASE("slam2d: reference map on the noisy ring: short steps; off is the stack, byte for byte") {
+  Slam2dParams stacked;
+  stacked.loop_closure.enabled = false;
+  Slam2dParams off = stacked;  // the map's other fields do nothing while it is off
+  off.reference_map_voxel_m = 0.2;
+  off.reference_map_every = 3;
+  Slam2dParams mapped = stacked;
+  mapped.recent_scans = 2;
+  mapped.reference_map_scans = 20;
+  mapped.reference_map_every = 1;
+  auto run = [](const Slam2dParams& params) {
+    Slam2d slam(params);
+    DrivePath(TruePath(), 0.0, &slam);
+    return slam.Trajectory();
+  };
+  const std::vector<StampedPose> before = run(stacked);
+  const std::vector<StampedPose> same = run(off);
+  const std::vector<StampedPose> after = run(mapped);
+  REQUIRE(same.size() == before.size());
+  bool identical = true;
+  for (std::size_t i = 0; i < before.size(); ++i) {
+    const Pose2& a = before[i].T_map_base;
+    const Pose2& b = same[i].T_map_base;
+    identical = identical && a.x_m == b.x_m && a.y_m == b.y_m && a.yaw_rad == b.yaw_rad;
+  }
+  CHECK(identical);
+  const double step_before = MeanStepError(before);
+  const double step_after = MeanStepError(after);
+  const Errors errors_before = ErrorsOf(before);
+  const Errors errors_after = ErrorsOf(after);
+  INFO("mean 5-scan step error: stack " << step_before << " m, map " << step_after << " m; max position error: stack "
+       << errors_before.position_m_max << " m, map " << errors_after.position_m_max << " m");
+  // Measured: 2.94 mm -> 1.75 mm a step; largest position error 0.219 -> 0.091 m.
+  CHECK(step_after < 0.8 * step_before);
+  CHECK(errors_after.position_m_max < errors_before.position_m_max);
+}
+
+}  // namespace
+}  // namespace adit::slam
