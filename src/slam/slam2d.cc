@@ -44,6 +44,9 @@ bool Slam2dParams::IsValid(std::string* why) const {
       !(reference_map_range_m > 0.0) || reference_map_every < 1) {
     return fail("slam2d reference map: scans in 0..100000, voxel_m and range_m > 0, every >= 1");
   }
+  if (reference_map_joint_normals && (reference_map_every != 1 || reference_normals_per_scan)) {
+    return fail("slam2d.reference_map_joint_normals needs reference_map_every 1 and stacked normals");
+  }
   if (!(key_distance_m >= 0.0) || !(key_yaw_rad >= 0.0)) return fail("slam2d key thresholds must be >= 0");
   if (!(guess_speed_mps_max >= 0.0)) return fail("slam2d.guess_speed_mps_max must be >= 0");
   if (guess_median_scans < 1 || guess_median_scans > 99) return fail("slam2d.guess_median_scans must be in 1..99");
@@ -367,7 +370,11 @@ void Slam2d::RefreshReferenceMap() {
     const Eigen::Vector2d mean_m = voxel.sum_m / static_cast<double>(voxel.count);
     if ((mean_m - centre).squaredNorm() <= range2_m2) means.points_m.push_back(mean_m);
   }
-  map_lines_front_ = FitScanLines(means, params_.matcher);
+  if (params_.reference_map_joint_normals) {
+    map_means_front_ = std::move(means);
+  } else {
+    map_lines_front_ = FitScanLines(means, params_.matcher);
+  }
 }
 
 void Slam2d::RebuildReference() {
@@ -376,9 +383,16 @@ void Slam2d::RebuildReference() {
   if (params_.reference_map_scans > 0 && !map_voxels_.empty()) {
     // Scan-to-local-map: the recent key scans (each with its own lines, or their stack's),
     // and the voxel map's means with the lines fitted on them at the last refresh.
-    if (map_lines_front_.cloud.empty() || ++key_scans_since_map_refresh_ >= params_.reference_map_every) {
+    const bool never = params_.reference_map_joint_normals ? map_means_front_.empty() : map_lines_front_.cloud.empty();
+    if (never || ++key_scans_since_map_refresh_ >= params_.reference_map_every) {
       RefreshReferenceMap();
       key_scans_since_map_refresh_ = 0;
+    }
+    if (params_.reference_map_joint_normals) {
+      for (const KeyScan& key : key_scans_) AppendTransformed(key.cloud_base, Between(T_front_newest, key.T_front_base), &reference_);
+      AppendTransformed(map_means_front_, T_front_newest.Inverse(), &reference_);
+      reference_model_.emplace(reference_, params_.matcher);
+      return;
     }
     std::vector<PlacedScanLines> parts;
     ScanLines stack_lines;

@@ -68,6 +68,10 @@ struct Slam2dParams {
   double reference_map_voxel_m = 0.05;
   double reference_map_range_m = 15.0;
   std::int64_t reference_map_every = 5;
+  // The map's means and the recent key scans in one cloud whose normals are fitted together
+  // (one neighbour search per point, not three), instead of each part's lines fitted on its
+  // own; only with reference_map_every 1 and stacked normals.
+  bool reference_map_joint_normals = false;
   double key_distance_m = 0.1;             // motion that makes a new key scan...
   double key_yaw_rad = 0.05;               // ...or this rotation (~3 degrees)
   double guess_speed_mps_max = 2.0;        // without odometry: the constant-velocity guess's bound
@@ -190,6 +194,7 @@ struct Slam2dParams {
     v.Field("reference_map_voxel_m", reference_map_voxel_m, "m", "voxel edge of the reference map (one mean point per voxel)");
     v.Field("reference_map_range_m", reference_map_range_m, "m", "reference map points kept within this of the newest key scan");
     v.Field("reference_map_every", reference_map_every, "", "key scans between refreshes of the reference map's points and normals");
+    v.Field("reference_map_joint_normals", reference_map_joint_normals, "", "reference map: normals fitted on the map's means and the recent key scans together (every 1 only)");
     v.Field("guess_speed_mps_max", guess_speed_mps_max, "m/s", "bound of the constant-velocity guess (no odometry); 0 = none");
     v.Field("guess_median_scans", guess_median_scans, "", "no odometry: the guess is the median of this many last increments");
     v.Field("relocalize_yaw_rad", relocalize_yaw_rad, "rad", "no odometry: yaw half-window of the re-search after a failed or poor match; 0 = none");
@@ -366,6 +371,7 @@ class Slam2d {
   std::deque<KeyScan> map_key_scans_;
   std::map<std::pair<std::int64_t, std::int64_t>, VoxelSum> map_voxels_;
   ScanLines map_lines_front_;
+  PointCloud2 map_means_front_;  // reference_map_joint_normals: the means, without lines
   std::int64_t key_scans_since_map_refresh_ = 0;
   // Back end.
   std::vector<LocalMap> maps_;
