@@ -95,7 +95,32 @@ struct CrossCandidate {
   std::vector<std::size_t> reference;
 };
 
-// Step 3a (covisibility_radius_m == 0): key scans j within pair_distance_m_max, ranked by
+// Calls visit(k) for every key scan k binned (by CellOf at cell_m) in the 3 x 3 cells around
+// `pose`: every key scan within cell_m of it, and some farther ones the caller filters.
+template <class Visit>
+void ForEachNearbyKeyScan(const std::map<Cell, std::vector<std::size_t>>& cells, const Pose2& pose, double cell_m,
+                          Visit&& visit) {
+  const Cell c = CellOf(pose, cell_m);
+  for (std::int64_t dx = -1; dx <= 1; ++dx) {
+    for (std::int64_t dy = -1; dy <= 1; ++dy) {
+      auto it = cells.find({c.first + dx, c.second + dy});
+      if (it == cells.end()) continue;
+      for (std::size_t k : it->second) visit(k);
+    }
+  }
+}
+
+// Step 3: one candidate per pass: j is on the pass of a chosen candidate when their path
+// positions are less than pass_path_m_min apart.
+bool OnChosenPass(const std::vector<CrossCandidate>& chosen, const std::vector<double>& path_m, std::size_t j,
+                  double pass_gap_m) {
+  for (const CrossCandidate& t : chosen) {
+    if (std::abs(path_m[t.j] - path_m[j]) < pass_gap_m) return true;
+  }
+  return false;
+}
+
+// Step 3a (covisibility_mode 0, or 2 first): key scans j within pair_distance_m_max, ranked by
 // distance plus weighted heading difference, one per pass; the reference j-n..j+n.
 std::vector<CrossCandidate> NearbyCandidates(std::size_t i, const std::vector<Pose2>& pose, const std::vector<double>& path_m,
                                              const ScanRefinementParams& params,
@@ -103,28 +128,19 @@ std::vector<CrossCandidate> NearbyCandidates(std::size_t i, const std::vector<Po
   const std::size_t n = pose.size();
   const double pass_gap = params.pass_path_m_min;
   std::vector<std::pair<double, std::size_t>> ranked;
-  const Cell c = CellOf(pose[i], cell_m);
-  for (std::int64_t dx = -1; dx <= 1; ++dx) {
-    for (std::int64_t dy = -1; dy <= 1; ++dy) {
-      auto it = cells.find({c.first + dx, c.second + dy});
-      if (it == cells.end()) continue;
-      for (std::size_t j : it->second) {
-        if (j >= i || path_m[i] - path_m[j] < pass_gap) continue;
-        const double d = std::hypot(pose[i].x_m - pose[j].x_m, pose[i].y_m - pose[j].y_m);
-        if (d > params.pair_distance_m_max) continue;
-        const double dyaw = std::abs(WrapAngle(pose[i].yaw_rad - pose[j].yaw_rad));
-        if (dyaw > params.pair_yaw_rad_max) continue;
-        ranked.push_back({d + params.pair_yaw_weight_m_per_rad * dyaw, j});
-      }
-    }
-  }
+  ForEachNearbyKeyScan(cells, pose[i], cell_m, [&](std::size_t j) {
+    if (j >= i || path_m[i] - path_m[j] < pass_gap) return;
+    const double d = std::hypot(pose[i].x_m - pose[j].x_m, pose[i].y_m - pose[j].y_m);
+    if (d > params.pair_distance_m_max) return;
+    const double dyaw = std::abs(WrapAngle(pose[i].yaw_rad - pose[j].yaw_rad));
+    if (dyaw > params.pair_yaw_rad_max) return;
+    ranked.push_back({d + params.pair_yaw_weight_m_per_rad * dyaw, j});
+  });
   std::sort(ranked.begin(), ranked.end());
   std::vector<CrossCandidate> out;
   for (const auto& [d, j] : ranked) {
     if (static_cast<std::int64_t>(out.size()) >= params.candidates_per_scan_max) break;
-    bool same_pass = false;
-    for (const CrossCandidate& t : out) same_pass = same_pass || std::abs(path_m[t.j] - path_m[j]) < pass_gap;
-    if (same_pass) continue;
+    if (OnChosenPass(out, path_m, j, pass_gap)) continue;
     CrossCandidate cand;
     cand.j = j;
     const std::size_t lo = j >= static_cast<std::size_t>(params.reference_neighbors) ? j - params.reference_neighbors : 0;
@@ -135,7 +151,7 @@ std::vector<CrossCandidate> NearbyCandidates(std::size_t i, const std::vector<Po
   return out;
 }
 
-// Step 3b (covisibility_radius_m > 0): the earlier passes' key scans within
+// Step 3b (covisibility_mode 1, or 2 where 3a gave no edge): the earlier passes' key scans within
 // covisibility_radius_m that saw the surfaces scan i sees (CovisibleMask over 64 of i's points,
 // at any heading: a pass the other way saw them from metres ahead, looking back), best first,
 // one pivot j per pass; its reference grows greedily by the scan of j's pass that covers most
@@ -169,30 +185,22 @@ std::vector<CrossCandidate> CovisibleCandidates(std::size_t i, const std::vector
     std::uint64_t mask;
   };
   std::vector<Seen> seen;
-  const Cell c = CellOf(pose[i], cell_m);
-  for (std::int64_t dx = -1; dx <= 1; ++dx) {
-    for (std::int64_t dy = -1; dy <= 1; ++dy) {
-      auto it = cells.find({c.first + dx, c.second + dy});
-      if (it == cells.end()) continue;
-      for (std::size_t m : it->second) {
-        if (m >= i || m % static_cast<std::size_t>(params.covisibility_stride) != 0 || path_m[i] - path_m[m] < pass_gap) continue;
-        if (std::hypot(pose[i].x_m - pose[m].x_m, pose[i].y_m - pose[m].y_m) > params.covisibility_radius_m) continue;
-        if (profiles[m].empty()) {
-          prepare(m);
-          profiles[m] = RangeProfile(clouds[m]);
-        }
-        const std::uint64_t mask = CovisibleMask(samples, pose[m], profiles[m], params.covisibility_tolerance_m);
-        if (Count(mask) > 0) seen.push_back({Count(mask), m, mask});
-      }
+  ForEachNearbyKeyScan(cells, pose[i], cell_m, [&](std::size_t m) {
+    if (m >= i || m % static_cast<std::size_t>(params.covisibility_stride) != 0 || path_m[i] - path_m[m] < pass_gap) return;
+    if (std::hypot(pose[i].x_m - pose[m].x_m, pose[i].y_m - pose[m].y_m) > params.covisibility_radius_m) return;
+    if (profiles[m].empty()) {
+      prepare(m);
+      profiles[m] = RangeProfile(clouds[m]);
     }
-  }
+    const std::uint64_t mask = CovisibleMask(samples, pose[m], profiles[m], params.covisibility_tolerance_m);
+    const int covisible = Count(mask);
+    if (covisible > 0) seen.push_back({covisible, m, mask});
+  });
   // Most covisible first, then the earlier scan (deterministic).
   std::sort(seen.begin(), seen.end(), [](const Seen& a, const Seen& b) { return a.count != b.count ? a.count > b.count : a.m < b.m; });
   for (const Seen& pivot : seen) {
     if (static_cast<std::int64_t>(out.size()) >= params.candidates_per_scan_max || pivot.count < need) break;
-    bool same_pass = false;
-    for (const CrossCandidate& t : out) same_pass = same_pass || std::abs(path_m[t.j] - path_m[pivot.m]) < pass_gap;
-    if (same_pass) continue;
+    if (OnChosenPass(out, path_m, pivot.m, pass_gap)) continue;
     CrossCandidate cand;
     cand.j = pivot.m;
     cand.reference.push_back(pivot.m);

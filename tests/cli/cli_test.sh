@@ -14,6 +14,9 @@ expect() {  # expect NAME WANT_EXIT GOT_EXIT
 contains() {  # contains NAME FILE TEXT
   if grep -qF -- "$3" "$2"; then echo "ok   $1"; else echo "FAIL $1: no '$3' in:"; cat "$2"; failures=$((failures + 1)); fi
 }
+same() {  # same NAME FILE_A FILE_B: byte-identical
+  if cmp -s "$2" "$3"; then echo "ok   $1"; else echo "FAIL $1: $2 and $3 differ"; failures=$((failures + 1)); fi
+}
 
 "$adit" import "$root/fixtures/logs/mit-csail-head300.clf" --out "$work/a.adit" > "$work/out" 2>&1
 expect "import a CARMEN log" 0 $?
@@ -111,21 +114,18 @@ expect "map --no-refine-scans" 0 $?
 printf 'scan_refinement:\n  enabled: false\n' > "$work/norefine.yaml"
 "$adit" map "$fr079" --out "$work/map_filenoref" --no-grid --quiet --params "$work/norefine.yaml" > /dev/null 2>&1
 expect "map with scan_refinement.enabled: false in the params file" 0 $?
-cmp -s "$work/map_filenoref/trajectory.tum" "$work/map_unrefined/trajectory.tum" &&
-  echo "ok   map: the params file's scan_refinement.enabled: false = --no-refine-scans" ||
-  { echo "FAIL map: the params file's scan_refinement.enabled: false was not kept"; failures=$((failures + 1)); }
+same "map: the params file's scan_refinement.enabled: false = --no-refine-scans" \
+  "$work/map_filenoref/trajectory.tum" "$work/map_unrefined/trajectory.tum"
 "$adit" map "$fr079" --out "$work/map_fileforce" --no-grid --quiet --params "$work/norefine.yaml" --refine-scans > /dev/null 2>&1
 expect "map --refine-scans against the file" 0 $?
-cmp -s "$work/map_fileforce/trajectory.tum" "$work/map_refined/trajectory.tum" &&
-  echo "ok   map --refine-scans overrides the file's enabled: false" ||
-  { echo "FAIL map --refine-scans did not override the file"; failures=$((failures + 1)); }
+same "map --refine-scans overrides the file's enabled: false" \
+  "$work/map_fileforce/trajectory.tum" "$work/map_refined/trajectory.tum"
 # The file's refinement parameters are used: every match rejected gives the unrefined bytes.
 printf 'scan_refinement:\n  correction_m_max: 0.000000001\n  correction_rad_max: 0.000000001\n' > "$work/strict.yaml"
 "$adit" map "$fr079" --out "$work/map_strict" --no-grid --quiet --params "$work/strict.yaml" > /dev/null 2>&1
 expect "map with scan_refinement parameters in the params file" 0 $?
-cmp -s "$work/map_strict/trajectory.tum" "$work/map_unrefined/trajectory.tum" &&
-  echo "ok   map: the params file's scan_refinement fields are used" ||
-  { echo "FAIL map: the params file's scan_refinement fields were ignored"; failures=$((failures + 1)); }
+same "map: the params file's scan_refinement fields are used" \
+  "$work/map_strict/trajectory.tum" "$work/map_unrefined/trajectory.tum"
 printf 'slam:\n  recent_scans: 5\nscan_refinement:\n  match_evry: 3\n' > "$work/badref.yaml"
 "$adit" map "$fr079" --out "$work/map_badfile" --params "$work/badref.yaml" > "$work/out" 2>&1
 expect "map with a bad scan_refinement key" 1 $?
